@@ -1,0 +1,1 @@
+//! Humanoid balance control on qp-dual (work in progress).

@@ -1,0 +1,1 @@
+//! Shared problem generators for the criterion benchmarks.

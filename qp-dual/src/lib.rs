@@ -1,0 +1,2 @@
+//! Dense dual active-set QP solver (work in progress).
+#![no_std]
