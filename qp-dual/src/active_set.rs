@@ -1,0 +1,710 @@
+//! The algorithm box: Goldfarb and Idnani's dual active-set method.
+//!
+//! Constraints are handled GI-style as `n_p' x >= b_p` (equalities as `n_p' x = b_p`): the
+//! lower side of `C[i]` is `(C[i], l[i])`, the upper side `(-C[i], -u[i])`, bounds likewise
+//! with unit vectors that are never formed. The state between steps is an *S-pair*: `x`
+//! minimises the objective on the active rows held as equalities, and the active
+//! inequalities' multipliers `u` are nonnegative. `J` and `R` satisfy `J' N_A = [R; 0]`,
+//! `J J' = P^-1`.
+//!
+//! One call of [`Work::solve`]:
+//! 1. factor `P` (unless reused), reset `J = L^-T`;
+//! 2. add the equalities (factor updates only), then `x, u` by [`Work::solve_on_active_set`];
+//!    skipped dependent equalities must hold there, or the problem is infeasible;
+//! 3. add a warm start's rows the same way, then drop any with a negative multiplier;
+//! 4. loop: [`Work::most_violated`] picks `p`; [`Work::step_direction`],
+//!    [`Work::step_length`], then [`Work::add_constraint`] or [`Work::drop_constraint`];
+//! 5. multipliers to the output convention, objective, KKT check.
+
+use crate::factor::{back_substitute, cholesky_inverse, drop_column, rotate_into_first};
+use crate::linalg::{axpy, dot, norm2};
+use crate::problem::{has_lower, has_upper, Problem};
+use crate::status::{
+    Constraint, Field, InitialActiveSet, InputError, InputErrorKind, Settings, Solution,
+    SolveError, WarmStart,
+};
+
+/// Flags per row: which side is active, or (equalities) skipped as dependent.
+pub(crate) const LOWER: u8 = 1;
+pub(crate) const UPPER: u8 = 2;
+pub(crate) const SKIPPED: u8 = 4;
+
+/// Scalars that persist between solves.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct State {
+    pub n_active: usize,
+    pub iterations: usize,
+    pub objective: f64,
+    /// `n` of the factorization held in `j0`, if any.
+    pub factored_n: Option<usize>,
+    /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
+    pub dims: (usize, usize, usize),
+}
+
+/// What a front-end's storage offers the shared solve: its buffers as a [`Work`], and a view
+/// of the last answer. The fixed-size (arrays) and runtime-sized (vectors) solvers implement
+/// it; everything else is [`solve_with`].
+pub(crate) trait Storage {
+    fn work(&mut self, n: usize) -> Work<'_>;
+    fn solution(&self) -> Solution<'_>;
+}
+
+/// The one entry point both front-ends call.
+pub(crate) fn solve_with<'s, S: Storage>(
+    storage: &'s mut S,
+    prob: &Problem,
+    settings: &Settings,
+    warm: &WarmStart,
+) -> Result<Solution<'s>, SolveError> {
+    let result = {
+        let mut work = storage.work(prob.n);
+        work.state.dims = (prob.n, prob.me(), prob.mi());
+        work.solve(prob, settings, warm)
+    };
+    result.map(|()| storage.solution())
+}
+
+/// The solver's scratch, borrowed from a front-end's storage. Every slice is at least as long
+/// as the problem needs; the algorithm uses prefixes laid out with the problem's `n`.
+pub(crate) struct Work<'w> {
+    /// Number of variables of the problem being solved (the layout stride of `J` and `R`).
+    pub n: usize,
+    /// `L^-1` row-major (= `J = L^-T` column-major at the start of a solve).
+    pub j0: &'w mut [f64],
+    /// Current `J`, column-major.
+    pub j: &'w mut [f64],
+    /// `R`, column-major; also the Cholesky scratch.
+    pub r: &'w mut [f64],
+    pub x: &'w mut [f64],
+    /// `J' n_p` for the row being added; scratch elsewhere.
+    pub d: &'w mut [f64],
+    /// `R^-1 d[0..q]`: how the active multipliers change per unit step; scratch elsewhere.
+    pub rv: &'w mut [f64],
+    /// Multipliers of the active rows (GI sign: >= 0 for inequalities).
+    pub u: &'w mut [f64],
+    pub active: &'w mut [Constraint],
+    /// A copy of the previous active set, for `InitialActiveSet::Previous`.
+    pub prev_active: &'w mut [Constraint],
+    pub eq_flags: &'w mut [u8],
+    pub ineq_flags: &'w mut [u8],
+    pub bound_flags: &'w mut [u8],
+    /// 2-norms of the rows of `A` and `C`.
+    pub eq_norm: &'w mut [f64],
+    pub ineq_norm: &'w mut [f64],
+    pub y_eq: &'w mut [f64],
+    pub y_ineq: &'w mut [f64],
+    pub y_bounds: &'w mut [f64],
+    pub state: &'w mut State,
+}
+
+/// Result of the ratio test over the active inequalities.
+struct Step {
+    /// Partial (dual) step length and the blocking active index, if any.
+    t1: f64,
+    block: Option<usize>,
+}
+
+impl Work<'_> {
+    /// Solves `prob` (already checked to fit the workspace).
+    pub(crate) fn solve(
+        &mut self,
+        prob: &Problem,
+        settings: &Settings,
+        warm: &WarmStart,
+    ) -> Result<(), SolveError> {
+        let n = prob.n;
+        let reuse = warm.reuse_factorization && self.state.factored_n == Some(n);
+        prob.validate(!reuse)?;
+        if let InitialActiveSet::Given(list) = warm.active_set {
+            check_rows(prob, list)?;
+        }
+        // Keep the previous active set before the reset overwrites it.
+        let n_prev = if matches!(warm.active_set, InitialActiveSet::Previous) {
+            let k = self.state.n_active.min(n);
+            self.prev_active[..k].copy_from_slice(&self.active[..k]);
+            k
+        } else {
+            0
+        };
+        self.state.iterations = 0;
+        self.state.n_active = 0;
+        if !reuse {
+            self.state.factored_n = None;
+            cholesky_inverse(n, prob.p, self.r, self.j0, settings.pivot_tolerance)
+                .map_err(|(pivot, value)| SolveError::NotConvex { pivot, value })?;
+            self.state.factored_n = Some(n);
+        }
+        self.reset(prob);
+        let cap = settings.iteration_cap(n, prob.me(), prob.mi());
+
+        // Equalities first: factor updates only, then one solve on the active set.
+        for i in 0..prob.me() {
+            if !self.add_forced(prob, settings, Constraint::Equality(i)) {
+                self.eq_flags[i] |= SKIPPED;
+            }
+        }
+        self.solve_on_active_set(prob);
+        self.check_skipped_equalities(prob, settings)?;
+
+        // Warm start rows, then drop those whose multiplier came out negative.
+        let added = match warm.active_set {
+            InitialActiveSet::Empty => false,
+            InitialActiveSet::Previous => {
+                let mut added = false;
+                for k in 0..n_prev {
+                    let c = self.prev_active[k];
+                    added |= self.add_warm_row(prob, settings, c);
+                }
+                added
+            }
+            InitialActiveSet::Given(list) => {
+                let mut added = false;
+                for &c in list {
+                    added |= self.add_warm_row(prob, settings, c);
+                }
+                added
+            }
+        };
+        if added {
+            self.solve_on_active_set(prob);
+            while let Some(k) = self.most_negative_multiplier() {
+                self.drop_constraint(k);
+                self.state.iterations += 1;
+                self.solve_on_active_set(prob);
+            }
+        }
+
+        self.main_loop(prob, settings, cap)?;
+        self.finish(prob, settings)
+    }
+
+    fn reset(&mut self, prob: &Problem) {
+        let n = prob.n;
+        self.j[..n * n].copy_from_slice(&self.j0[..n * n]);
+        self.eq_flags[..prob.me()].fill(0);
+        self.ineq_flags[..prob.mi()].fill(0);
+        self.bound_flags[..n].fill(0);
+        self.y_eq[..prob.me()].fill(0.0);
+        self.y_ineq[..prob.mi()].fill(0.0);
+        self.y_bounds[..n].fill(0.0);
+        for i in 0..prob.me() {
+            self.eq_norm[i] = norm2(prob.a_row(i));
+        }
+        for i in 0..prob.mi() {
+            self.ineq_norm[i] = norm2(prob.c_row(i));
+        }
+    }
+
+    /// The GI loop: add the most violated row, taking partial steps (dropping the blocking
+    /// row) until it can be added.
+    fn main_loop(
+        &mut self,
+        prob: &Problem,
+        settings: &Settings,
+        cap: usize,
+    ) -> Result<(), SolveError> {
+        let n = prob.n;
+        while let Some(p) = self.most_violated(prob, settings) {
+            // Multiplier the entering row has gathered so far.
+            let mut u_p = 0.0;
+            loop {
+                if self.state.iterations >= cap {
+                    return Err(SolveError::MaxIterations {
+                        iterations: self.state.iterations,
+                    });
+                }
+                let q = self.state.n_active;
+                let dependent = self.step_direction(prob, settings, p);
+                let step = self.step_length();
+                let slack = normal_dot(prob, p, self.x) - rhs(prob, p);
+                if dependent {
+                    // z = 0: only a dual step is possible.
+                    let Some(block) = step.block else {
+                        return Err(self.infeasible(prob, p));
+                    };
+                    self.move_multipliers(step.t1, &mut u_p);
+                    self.drop_constraint(block);
+                    self.state.iterations += 1;
+                    continue;
+                }
+                // Full step: the slack of p goes to zero. z' n_p = d[q]^2 exactly.
+                let dq = self.d[q];
+                let t2 = -slack / (dq * dq);
+                let full = t2 <= step.t1;
+                let t = if full { t2 } else { step.t1 };
+                // x += t z with z = d[q] J[:, q].
+                axpy(t * dq, &self.j[q * n..q * n + n], self.x);
+                self.move_multipliers(t, &mut u_p);
+                self.state.iterations += 1;
+                if full {
+                    self.add_constraint(prob, p, u_p);
+                    break;
+                }
+                match step.block {
+                    Some(block) => self.drop_constraint(block),
+                    // t2 not finite (underflow of d[q]^2): no sensible step exists.
+                    None => return Err(self.numerical_failure(prob)),
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Picks the most violated row side, scaled by the row's norm; each side is tested
+    /// against its own tolerance. Active rows are not candidates.
+    fn most_violated(&self, prob: &Problem, settings: &Settings) -> Option<Constraint> {
+        let x = &*self.x;
+        let xnorm = norm2(x);
+        let tol = settings.primal_tolerance;
+        let mut best: Option<Constraint> = None;
+        let mut worst = 0.0;
+        for i in 0..prob.mi() {
+            if self.ineq_flags[i] & (LOWER | UPPER) != 0 {
+                continue;
+            }
+            let (lo, hi) = (prob.l[i], prob.u[i]);
+            let norm = self.ineq_norm[i];
+            let cx = dot(prob.c_row(i), x);
+            let scale = norm * xnorm;
+            if has_lower(lo) && lo - cx > tol * (lo.abs() + scale) {
+                let v = scaled(lo - cx, norm);
+                if v > worst {
+                    worst = v;
+                    best = Some(Constraint::IneqLower(i));
+                }
+            } else if has_upper(hi) && cx - hi > tol * (hi.abs() + scale) {
+                let v = scaled(cx - hi, norm);
+                if v > worst {
+                    worst = v;
+                    best = Some(Constraint::IneqUpper(i));
+                }
+            }
+        }
+        if prob.has_bounds() {
+            for (j, &xj) in x.iter().enumerate().take(prob.n) {
+                if self.bound_flags[j] & (LOWER | UPPER) != 0 {
+                    continue;
+                }
+                let (lo, hi) = (prob.lb[j], prob.ub[j]);
+                if has_lower(lo) && lo - xj > tol * (lo.abs() + xnorm) {
+                    if lo - xj > worst {
+                        worst = lo - xj;
+                        best = Some(Constraint::BoundLower(j));
+                    }
+                } else if has_upper(hi) && xj - hi > tol * (hi.abs() + xnorm) && xj - hi > worst {
+                    worst = xj - hi;
+                    best = Some(Constraint::BoundUpper(j));
+                }
+            }
+        }
+        best
+    }
+
+    /// `d = J' n_p`, rotated so that `d[q]` carries its whole part outside the active span
+    /// (`J`'s trailing columns rotated alike), and `rv = R^-1 d[0..q]`. Returns whether
+    /// `n_p` depends on the active rows: the one notion of "zero" used for both the step
+    /// and the add, so a full step is always followed by an add that succeeds.
+    fn step_direction(&mut self, prob: &Problem, settings: &Settings, p: Constraint) -> bool {
+        let n = prob.n;
+        let q = self.state.n_active;
+        self.compute_d(prob, p);
+        let dnorm = norm2(&self.d[..n]);
+        rotate_into_first(self.d, self.j, n, q);
+        let dependent = q >= n || !(self.d[q].abs() > settings.dependency_tolerance * dnorm);
+        self.rv[..q].copy_from_slice(&self.d[..q]);
+        back_substitute(self.r, n, q, self.rv);
+        dependent
+    }
+
+    /// Ratio test over the active inequalities with `rv_j > 0` (never the equalities): the
+    /// longest step that keeps their multipliers nonnegative.
+    fn step_length(&self) -> Step {
+        let mut t1 = f64::INFINITY;
+        let mut block = None;
+        for k in 0..self.state.n_active {
+            if self.active[k].is_equality() || !(self.rv[k] > 0.0) {
+                continue;
+            }
+            let ratio = (self.u[k] / self.rv[k]).max(0.0);
+            if ratio < t1 {
+                t1 = ratio;
+                block = Some(k);
+            }
+        }
+        Step { t1, block }
+    }
+
+    /// `u -= t rv` on the active rows (inequalities kept >= 0), `u_p += t`.
+    fn move_multipliers(&mut self, t: f64, u_p: &mut f64) {
+        for k in 0..self.state.n_active {
+            let v = self.u[k] - t * self.rv[k];
+            self.u[k] = if self.active[k].is_equality() {
+                v
+            } else {
+                v.max(0.0)
+            };
+        }
+        *u_p += t;
+    }
+
+    /// Appends `p` to the active set; `d[0..=q]` (from `step_direction`) is its column of R.
+    fn add_constraint(&mut self, prob: &Problem, p: Constraint, u_p: f64) {
+        let n = prob.n;
+        let q = self.state.n_active;
+        self.r[q * n..q * n + q + 1].copy_from_slice(&self.d[..q + 1]);
+        self.active[q] = p;
+        self.u[q] = u_p;
+        self.state.n_active = q + 1;
+        self.set_flag(p, true);
+    }
+
+    /// Removes active entry `k` (an inequality) and restores `R` to triangular form.
+    fn drop_constraint(&mut self, k: usize) {
+        let q = self.state.n_active;
+        let c = self.active[k];
+        self.set_flag(c, false);
+        drop_column(self.r, self.j, self.n, q, k);
+        for i in k..q - 1 {
+            self.active[i] = self.active[i + 1];
+            self.u[i] = self.u[i + 1];
+        }
+        self.state.n_active = q - 1;
+    }
+
+    /// Adds a row without moving `x` (phase 1: equalities and warm-start rows). Returns
+    /// false, changing nothing in the active set, if it depends on the active rows.
+    fn add_forced(&mut self, prob: &Problem, settings: &Settings, c: Constraint) -> bool {
+        let dependent = self.step_direction(prob, settings, c);
+        if dependent {
+            return false;
+        }
+        self.add_constraint(prob, c, 0.0);
+        self.state.iterations += 1;
+        true
+    }
+
+    fn add_warm_row(&mut self, prob: &Problem, settings: &Settings, c: Constraint) -> bool {
+        let usable = match c {
+            Constraint::Equality(_) => false,
+            Constraint::IneqLower(i) => has_lower(prob.l[i]),
+            Constraint::IneqUpper(i) => has_upper(prob.u[i]),
+            Constraint::BoundLower(j) => prob.has_bounds() && has_lower(prob.lb[j]),
+            Constraint::BoundUpper(j) => prob.has_bounds() && has_upper(prob.ub[j]),
+        };
+        if !usable || self.flag(c) & (LOWER | UPPER) != 0 || self.state.n_active >= prob.n {
+            return false;
+        }
+        self.add_forced(prob, settings, c)
+    }
+
+    /// `x` and `u` for the current active set held as equalities:
+    /// `x = J1 R^-T b_A - J2 J2' q`, `u = R^-1 (R^-T b_A + J1' q)`.
+    fn solve_on_active_set(&mut self, prob: &Problem) {
+        let n = prob.n;
+        let q = self.state.n_active;
+        // w = R^-T b_A (forward substitution with R'), into rv.
+        for k in 0..q {
+            let col = &self.r[k * n..k * n + k];
+            let s = rhs(prob, self.active[k]) - dot(col, &self.rv[..k]);
+            self.rv[k] = s / self.r[k * n + k];
+        }
+        // g = J' q, into d.
+        for i in 0..n {
+            self.d[i] = dot(&self.j[i * n..i * n + n], prob.q);
+        }
+        self.x[..n].fill(0.0);
+        for i in 0..n {
+            let coef = if i < q { self.rv[i] } else { -self.d[i] };
+            if coef != 0.0 {
+                axpy(coef, &self.j[i * n..i * n + n], &mut self.x[..n]);
+            }
+        }
+        for k in 0..q {
+            self.u[k] = self.rv[k] + self.d[k];
+        }
+        back_substitute(self.r, n, q, self.u);
+    }
+
+    fn most_negative_multiplier(&self) -> Option<usize> {
+        let mut best = None;
+        let mut worst = 0.0;
+        for k in 0..self.state.n_active {
+            if !self.active[k].is_equality() && self.u[k] < worst {
+                worst = self.u[k];
+                best = Some(k);
+            }
+        }
+        best
+    }
+
+    /// A dependent equality must hold at the solution of the others; if not, the equalities
+    /// are inconsistent and the dependency itself is the certificate.
+    fn check_skipped_equalities(
+        &mut self,
+        prob: &Problem,
+        settings: &Settings,
+    ) -> Result<(), SolveError> {
+        let xnorm = norm2(&self.x[..prob.n]);
+        for i in 0..prob.me() {
+            if self.eq_flags[i] & SKIPPED == 0 {
+                continue;
+            }
+            let res = dot(prob.a_row(i), self.x) - prob.b[i];
+            let tol = settings.primal_tolerance * (prob.b[i].abs() + self.eq_norm[i] * xnorm);
+            if res.abs() > tol {
+                // Recompute d and rv for this row against the current active set.
+                self.step_direction(prob, settings, Constraint::Equality(i));
+                return Err(self.infeasible(prob, Constraint::Equality(i)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds the Farkas certificate for `p` being dependent on the active rows with
+    /// `n_p = N_A rv` and `rv_j <= 0` on the active inequalities: GI multipliers `1` on `p`
+    /// and `-rv_j` on the active rows, written in the output sign convention.
+    fn infeasible(&mut self, prob: &Problem, p: Constraint) -> SolveError {
+        self.y_eq[..prob.me()].fill(0.0);
+        self.y_ineq[..prob.mi()].fill(0.0);
+        self.y_bounds[..prob.n].fill(0.0);
+        // For an equality, orient the certificate so that its support value is negative.
+        let sign = match p {
+            Constraint::Equality(i) if dot(prob.a_row(i), self.x) > prob.b[i] => -1.0,
+            _ => 1.0,
+        };
+        self.put_multiplier(p, sign);
+        for k in 0..self.state.n_active {
+            let c = self.active[k];
+            self.put_multiplier(c, -sign * self.rv[k]);
+        }
+        SolveError::Infeasible { row: p }
+    }
+
+    /// Writes GI multiplier `lambda` of `c` into the output arrays (qp-json sign convention).
+    fn put_multiplier(&mut self, c: Constraint, lambda: f64) {
+        match c {
+            Constraint::Equality(i) => self.y_eq[i] = -lambda,
+            Constraint::IneqLower(i) => self.y_ineq[i] = -lambda,
+            Constraint::IneqUpper(i) => self.y_ineq[i] = lambda,
+            Constraint::BoundLower(j) => self.y_bounds[j] = -lambda,
+            Constraint::BoundUpper(j) => self.y_bounds[j] = lambda,
+        }
+    }
+
+    /// Output multipliers, objective, and the KKT check.
+    fn finish(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
+        let n = prob.n;
+        for k in 0..self.state.n_active {
+            let (c, u) = (self.active[k], self.u[k]);
+            self.put_multiplier(c, u);
+        }
+        // Stationarity residual (into d) and the sum of absolute terms (into rv); Px first,
+        // which also gives the objective.
+        let mut objective = 0.0;
+        for i in 0..n {
+            let row = &prob.p[i * n..i * n + n];
+            let px = dot(row, self.x);
+            let abs: f64 = row
+                .iter()
+                .zip(self.x.iter())
+                .map(|(a, b)| (a * b).abs())
+                .sum();
+            objective += self.x[i] * (0.5 * px + prob.q[i]);
+            self.d[i] = px + prob.q[i];
+            self.rv[i] = abs + prob.q[i].abs();
+        }
+        self.state.objective = objective;
+        if !settings.verify {
+            return if objective.is_finite() {
+                Ok(())
+            } else {
+                Err(SolveError::Inaccurate {
+                    stationarity: f64::NAN,
+                    primal: f64::NAN,
+                })
+            };
+        }
+        for k in 0..prob.me() {
+            add_row_term(prob.a_row(k), self.y_eq[k], self.d, self.rv);
+        }
+        for k in 0..prob.mi() {
+            add_row_term(prob.c_row(k), self.y_ineq[k], self.d, self.rv);
+        }
+        for j in 0..n {
+            let y = self.y_bounds[j];
+            self.d[j] += y;
+            self.rv[j] += y.abs();
+        }
+        let res = self.d[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = self.rv[..n].iter().fold(0.0f64, |m, v| m.max(*v));
+        let stationarity = if res == 0.0 { 0.0 } else { res / scale };
+        let primal = self.primal_residual(prob);
+        if stationarity <= settings.kkt_tolerance && primal <= settings.primal_tolerance {
+            Ok(())
+        } else {
+            Err(SolveError::Inaccurate {
+                stationarity,
+                primal,
+            })
+        }
+    }
+
+    fn numerical_failure(&self, prob: &Problem) -> SolveError {
+        SolveError::Inaccurate {
+            stationarity: f64::INFINITY,
+            primal: self.primal_residual(prob),
+        }
+    }
+
+    /// Largest violation of any row side, relative to `|bound| + |row| |x|`.
+    fn primal_residual(&self, prob: &Problem) -> f64 {
+        let x = &self.x[..prob.n];
+        let xnorm = norm2(x);
+        let rel = |viol: f64, bound: f64, norm: f64| -> f64 {
+            if viol <= 0.0 {
+                0.0
+            } else {
+                viol / (bound.abs() + norm * xnorm)
+            }
+        };
+        let mut worst = 0.0f64;
+        for i in 0..prob.me() {
+            let v = (dot(prob.a_row(i), x) - prob.b[i]).abs();
+            worst = worst.max(rel(v, prob.b[i], self.eq_norm[i]));
+        }
+        for i in 0..prob.mi() {
+            let cx = dot(prob.c_row(i), x);
+            let (lo, hi) = (prob.l[i], prob.u[i]);
+            if has_lower(lo) {
+                worst = worst.max(rel(lo - cx, lo, self.ineq_norm[i]));
+            }
+            if has_upper(hi) {
+                worst = worst.max(rel(cx - hi, hi, self.ineq_norm[i]));
+            }
+        }
+        for (j, &xj) in x.iter().enumerate() {
+            let (lo, hi) = (prob.lower_bound(j), prob.upper_bound(j));
+            if has_lower(lo) {
+                worst = worst.max(rel(lo - xj, lo, 1.0));
+            }
+            if has_upper(hi) {
+                worst = worst.max(rel(xj - hi, hi, 1.0));
+            }
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return f64::INFINITY;
+        }
+        worst
+    }
+
+    /// `d = J' n_c` for the GI normal of `c`.
+    fn compute_d(&mut self, prob: &Problem, c: Constraint) {
+        let n = prob.n;
+        let (row, sign) = match c {
+            Constraint::Equality(i) => (Some(prob.a_row(i)), 1.0),
+            Constraint::IneqLower(i) => (Some(prob.c_row(i)), 1.0),
+            Constraint::IneqUpper(i) => (Some(prob.c_row(i)), -1.0),
+            Constraint::BoundLower(_) => (None, 1.0),
+            Constraint::BoundUpper(_) => (None, -1.0),
+        };
+        match (row, c) {
+            (Some(row), _) => {
+                for i in 0..n {
+                    self.d[i] = sign * dot(&self.j[i * n..i * n + n], row);
+                }
+            }
+            (None, Constraint::BoundLower(j) | Constraint::BoundUpper(j)) => {
+                // J' e_j is row j of J.
+                for i in 0..n {
+                    self.d[i] = sign * self.j[i * n + j];
+                }
+            }
+            _ => unreachable!(),
+        }
+    }
+
+    fn flag(&self, c: Constraint) -> u8 {
+        match c {
+            Constraint::Equality(i) => self.eq_flags[i],
+            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => self.ineq_flags[i],
+            Constraint::BoundLower(j) | Constraint::BoundUpper(j) => self.bound_flags[j],
+        }
+    }
+
+    fn set_flag(&mut self, c: Constraint, on: bool) {
+        let (slot, bit) = match c {
+            Constraint::Equality(i) => (&mut self.eq_flags[i], LOWER | UPPER),
+            Constraint::IneqLower(i) => (&mut self.ineq_flags[i], LOWER),
+            Constraint::IneqUpper(i) => (&mut self.ineq_flags[i], UPPER),
+            Constraint::BoundLower(j) => (&mut self.bound_flags[j], LOWER),
+            Constraint::BoundUpper(j) => (&mut self.bound_flags[j], UPPER),
+        };
+        if on {
+            *slot |= bit;
+        } else {
+            *slot &= !bit;
+        }
+    }
+}
+
+#[inline]
+fn scaled(violation: f64, norm: f64) -> f64 {
+    if norm > 0.0 {
+        violation / norm
+    } else {
+        f64::INFINITY
+    }
+}
+
+fn add_row_term(row: &[f64], y: f64, res: &mut [f64], abs: &mut [f64]) {
+    if y == 0.0 {
+        return;
+    }
+    for ((r, a), &v) in res.iter_mut().zip(abs.iter_mut()).zip(row) {
+        *r += v * y;
+        *a += (v * y).abs();
+    }
+}
+
+/// `n_c' v` for the GI normal of `c`.
+#[inline]
+pub(crate) fn normal_dot(prob: &Problem, c: Constraint, v: &[f64]) -> f64 {
+    match c {
+        Constraint::Equality(i) => dot(prob.a_row(i), v),
+        Constraint::IneqLower(i) => dot(prob.c_row(i), v),
+        Constraint::IneqUpper(i) => -dot(prob.c_row(i), v),
+        Constraint::BoundLower(j) => v[j],
+        Constraint::BoundUpper(j) => -v[j],
+    }
+}
+
+/// GI right-hand side `b_c` of `c`.
+#[inline]
+pub(crate) fn rhs(prob: &Problem, c: Constraint) -> f64 {
+    match c {
+        Constraint::Equality(i) => prob.b[i],
+        Constraint::IneqLower(i) => prob.l[i],
+        Constraint::IneqUpper(i) => -prob.u[i],
+        Constraint::BoundLower(j) => prob.lb[j],
+        Constraint::BoundUpper(j) => -prob.ub[j],
+    }
+}
+
+/// Every row a warm start names must exist.
+fn check_rows(prob: &Problem, list: &[Constraint]) -> Result<(), InputError> {
+    for (index, &c) in list.iter().enumerate() {
+        let ok = match c {
+            Constraint::Equality(i) => i < prob.me(),
+            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => i < prob.mi(),
+            Constraint::BoundLower(j) | Constraint::BoundUpper(j) => j < prob.n,
+        };
+        if !ok {
+            return Err(InputError {
+                field: Field::ActiveSet,
+                index,
+                kind: InputErrorKind::NoSuchRow,
+            });
+        }
+    }
+    Ok(())
+}

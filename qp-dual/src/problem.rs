@@ -1,0 +1,231 @@
+//! What a QP is: problem data as borrowed slices, and the up-front validation.
+//!
+//! ```text
+//! minimize    1/2 x'Px + q'x
+//! subject to  A x = b              (me rows)
+//!             l <= C x <= u        (mi rows; either side may be infinite)
+//!             lb <= x <= ub        (optional; either side may be infinite)
+//! ```
+//!
+//! Matrices are dense and row-major. A bound whose magnitude is [`INFINITY_BOUND`] or more
+//! counts as absent (so `f64::INFINITY`, `-f64::INFINITY` and `±1e20` all mean "no bound").
+
+use crate::status::{Field, InputError, InputErrorKind};
+
+/// Bounds with magnitude at or above this value are treated as infinite (as in OSQP and
+/// qp-json.md).
+pub const INFINITY_BOUND: f64 = 1e20;
+
+/// Relative tolerance of the symmetry check on `P` (relative to its largest entry).
+pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
+
+/// A QP as borrowed, row-major slices. The runtime-sized front-end takes this directly; the
+/// fixed-size front-end builds one from its arrays.
+///
+/// `me = b.len()`, `mi = l.len()`; `lb` and `ub` are either empty (no bounds) or of length `n`.
+///
+/// ```
+/// use qp_dual::Problem;
+/// let p = [2.0, 0.0, 0.0, 2.0];
+/// let q = [-2.0, -5.0];
+/// let c = [1.0, 1.0];
+/// let problem = Problem { n: 2, p: &p, q: &q, c: &c, l: &[f64::NEG_INFINITY], u: &[1.0], ..Problem::EMPTY };
+/// assert_eq!(problem.mi(), 1);
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Problem<'a> {
+    /// Number of variables.
+    pub n: usize,
+    /// Hessian, `n * n`, row-major, symmetric positive definite.
+    pub p: &'a [f64],
+    /// Linear cost, `n`.
+    pub q: &'a [f64],
+    /// Equality matrix, `me * n`, row-major.
+    pub a: &'a [f64],
+    /// Equality right-hand side, `me`.
+    pub b: &'a [f64],
+    /// Inequality matrix, `mi * n`, row-major.
+    pub c: &'a [f64],
+    /// Lower sides of the inequality rows, `mi` (`-inf` for none).
+    pub l: &'a [f64],
+    /// Upper sides of the inequality rows, `mi` (`+inf` for none).
+    pub u: &'a [f64],
+    /// Lower bounds on `x`: empty, or `n` (`-inf` for none).
+    pub lb: &'a [f64],
+    /// Upper bounds on `x`: empty, or `n` (`+inf` for none).
+    pub ub: &'a [f64],
+}
+
+impl<'a> Problem<'a> {
+    /// A problem with no variables and no rows, to fill with struct-update syntax.
+    pub const EMPTY: Problem<'static> = Problem {
+        n: 0,
+        p: &[],
+        q: &[],
+        a: &[],
+        b: &[],
+        c: &[],
+        l: &[],
+        u: &[],
+        lb: &[],
+        ub: &[],
+    };
+
+    /// Number of equality rows.
+    pub fn me(&self) -> usize {
+        self.b.len()
+    }
+
+    /// Number of two-sided inequality rows.
+    pub fn mi(&self) -> usize {
+        self.l.len()
+    }
+
+    /// Whether the problem has bounds on `x`.
+    pub fn has_bounds(&self) -> bool {
+        !self.lb.is_empty()
+    }
+
+    /// Row `i` of the equality matrix.
+    #[inline]
+    pub(crate) fn a_row(&self, i: usize) -> &'a [f64] {
+        &self.a[i * self.n..(i + 1) * self.n]
+    }
+
+    /// Row `i` of the inequality matrix.
+    #[inline]
+    pub(crate) fn c_row(&self, i: usize) -> &'a [f64] {
+        &self.c[i * self.n..(i + 1) * self.n]
+    }
+
+    /// Lower bound of variable `j` (`-inf` when the problem has no bounds).
+    #[inline]
+    pub(crate) fn lower_bound(&self, j: usize) -> f64 {
+        if self.lb.is_empty() {
+            f64::NEG_INFINITY
+        } else {
+            self.lb[j]
+        }
+    }
+
+    /// Upper bound of variable `j` (`+inf` when the problem has no bounds).
+    #[inline]
+    pub(crate) fn upper_bound(&self, j: usize) -> f64 {
+        if self.ub.is_empty() {
+            f64::INFINITY
+        } else {
+            self.ub[j]
+        }
+    }
+
+    /// Checks lengths, finiteness, symmetry of `P` and the order of every pair of bounds.
+    /// `check_hessian = false` skips `P` (a warm re-solve that reuses its factorization).
+    pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
+        let n = self.n;
+        let (me, mi) = (self.me(), self.mi());
+        check_len(Field::P, self.p.len(), n * n)?;
+        check_len(Field::Q, self.q.len(), n)?;
+        check_len(Field::A, self.a.len(), me * n)?;
+        check_len(Field::C, self.c.len(), mi * n)?;
+        check_len(Field::U, self.u.len(), mi)?;
+        if !(self.lb.is_empty() && self.ub.is_empty()) {
+            check_len(Field::Lb, self.lb.len(), n)?;
+            check_len(Field::Ub, self.ub.len(), n)?;
+        }
+        if check_hessian {
+            check_finite(Field::P, self.p)?;
+            check_symmetric(n, self.p)?;
+        }
+        check_finite(Field::Q, self.q)?;
+        check_finite(Field::A, self.a)?;
+        check_finite(Field::B, self.b)?;
+        check_finite(Field::C, self.c)?;
+        check_sides(Field::L, Field::U, self.l, self.u)?;
+        check_sides(Field::Lb, Field::Ub, self.lb, self.ub)?;
+        Ok(())
+    }
+}
+
+fn check_len(field: Field, got: usize, expected: usize) -> Result<(), InputError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(InputError {
+            field,
+            index: 0,
+            kind: InputErrorKind::WrongLength { expected, got },
+        })
+    }
+}
+
+fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(InputError {
+            field,
+            index,
+            kind: InputErrorKind::NotFinite,
+        }),
+    }
+}
+
+fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
+    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let tol = SYMMETRY_TOLERANCE * scale;
+    for i in 0..n {
+        for j in 0..i {
+            if (p[i * n + j] - p[j * n + i]).abs() > tol {
+                return Err(InputError {
+                    field: Field::P,
+                    index: i * n + j,
+                    kind: InputErrorKind::NotSymmetric,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `lower[i] <= upper[i]`, no NaN, no `+inf` lower side, no `-inf` upper side.
+fn check_sides(
+    lower_field: Field,
+    upper_field: Field,
+    lower: &[f64],
+    upper: &[f64],
+) -> Result<(), InputError> {
+    for (i, (&lo, &hi)) in lower.iter().zip(upper).enumerate() {
+        let err = |field, kind| {
+            Err(InputError {
+                field,
+                index: i,
+                kind,
+            })
+        };
+        if lo.is_nan() {
+            return err(lower_field, InputErrorKind::NotFinite);
+        }
+        if hi.is_nan() {
+            return err(upper_field, InputErrorKind::NotFinite);
+        }
+        if lo >= INFINITY_BOUND {
+            return err(lower_field, InputErrorKind::InfiniteWrongSide);
+        }
+        if hi <= -INFINITY_BOUND {
+            return err(upper_field, InputErrorKind::InfiniteWrongSide);
+        }
+        if lo > hi {
+            return err(lower_field, InputErrorKind::LowerAboveUpper);
+        }
+    }
+    Ok(())
+}
+
+#[inline]
+pub(crate) fn has_lower(v: f64) -> bool {
+    v > -INFINITY_BOUND
+}
+
+#[inline]
+pub(crate) fn has_upper(v: f64) -> bool {
+    v < INFINITY_BOUND
+}
