@@ -16,7 +16,9 @@
 //!    [`Work::step_length`], then [`Work::add_constraint`] or [`Work::drop_constraint`];
 //! 5. multipliers to the output convention, objective, KKT check.
 
-use crate::factor::{back_substitute, cholesky_inverse, drop_column, rotate_into_first};
+use crate::factor::{
+    back_substitute, cholesky_inverse, drop_column, max_diagonal, rotate_into_first,
+};
 use crate::linalg::{axpy, dot, norm2};
 use crate::problem::{has_lower, has_upper, Problem};
 use crate::status::{
@@ -37,6 +39,8 @@ pub(crate) struct State {
     pub objective: f64,
     /// `n` of the factorization held in `j0`, if any.
     pub factored_n: Option<usize>,
+    /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
+    pub shift: f64,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -94,8 +98,14 @@ pub(crate) struct Work<'w> {
     pub y_eq: &'w mut [f64],
     pub y_ineq: &'w mut [f64],
     pub y_bounds: &'w mut [f64],
+    /// `q - rho x_k` and `x_k` for the proximal outer loop.
+    pub q_shift: &'w mut [f64],
+    pub x_prev: &'w mut [f64],
     pub state: &'w mut State,
 }
+
+/// Cap on proximal outer steps (each is a warm-started solve).
+const MAX_PROXIMAL_STEPS: usize = 500;
 
 /// Result of the ratio test over the active inequalities.
 struct Step {
@@ -129,14 +139,54 @@ impl Work<'_> {
         self.state.iterations = 0;
         self.state.n_active = 0;
         if !reuse {
-            self.state.factored_n = None;
-            cholesky_inverse(n, prob.p, self.r, self.j0, settings.pivot_tolerance)
-                .map_err(|(pivot, value)| SolveError::NotConvex { pivot, value })?;
-            self.state.factored_n = Some(n);
+            self.factor(prob, settings)?;
         }
         self.reset(prob);
         let cap = settings.iteration_cap(n, prob.me(), prob.mi());
+        if self.state.shift == 0.0 {
+            self.run(prob, settings, warm.active_set, n_prev, cap)?;
+        } else {
+            self.proximal(prob, settings, warm.active_set, n_prev, cap)?;
+        }
+        self.finish(prob, settings)
+    }
 
+    /// Factors `P` into `j0`; falls back to `P + rho I` (proximal) when `P` is semidefinite.
+    fn factor(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
+        let n = prob.n;
+        self.state.factored_n = None;
+        let tol = settings.pivot_tolerance;
+        let not_convex = |(pivot, value)| SolveError::NotConvex { pivot, value };
+        match cholesky_inverse(n, prob.p, 0.0, self.r, self.j0, tol) {
+            Ok(()) => self.state.shift = 0.0,
+            Err(failed) => {
+                let scale = max_diagonal(n, prob.p);
+                if !(settings.proximal > 0.0 && scale > 0.0) {
+                    return Err(not_convex(failed));
+                }
+                // Semidefinite up to rounding, or truly indefinite?
+                let probe = 100.0 * n as f64 * f64::EPSILON * scale;
+                cholesky_inverse(n, prob.p, probe, self.r, self.j0, tol)
+                    .map_err(|_| not_convex(failed))?;
+                let rho = settings.proximal * scale;
+                cholesky_inverse(n, prob.p, rho, self.r, self.j0, tol)
+                    .map_err(|_| not_convex(failed))?;
+                self.state.shift = rho;
+            }
+        }
+        self.state.factored_n = Some(n);
+        Ok(())
+    }
+
+    /// Phases 2-4: equalities, warm-start rows, the main loop.
+    fn run(
+        &mut self,
+        prob: &Problem,
+        settings: &Settings,
+        initial: InitialActiveSet,
+        n_prev: usize,
+        cap: usize,
+    ) -> Result<(), SolveError> {
         // Equalities first: factor updates only, then one solve on the active set.
         for i in 0..prob.me() {
             if !self.add_forced(prob, settings, Constraint::Equality(i)) {
@@ -147,24 +197,21 @@ impl Work<'_> {
         self.check_skipped_equalities(prob, settings)?;
 
         // Warm start rows, then drop those whose multiplier came out negative.
-        let added = match warm.active_set {
-            InitialActiveSet::Empty => false,
+        let mut added = false;
+        match initial {
+            InitialActiveSet::Empty => {}
             InitialActiveSet::Previous => {
-                let mut added = false;
                 for k in 0..n_prev {
                     let c = self.prev_active[k];
                     added |= self.add_warm_row(prob, settings, c);
                 }
-                added
             }
             InitialActiveSet::Given(list) => {
-                let mut added = false;
                 for &c in list {
                     added |= self.add_warm_row(prob, settings, c);
                 }
-                added
             }
-        };
+        }
         if added {
             self.solve_on_active_set(prob);
             while let Some(k) = self.most_negative_multiplier() {
@@ -173,9 +220,68 @@ impl Work<'_> {
                 self.solve_on_active_set(prob);
             }
         }
+        self.main_loop(prob, settings, cap)
+    }
 
-        self.main_loop(prob, settings, cap)?;
-        self.finish(prob, settings)
+    /// The proximal-point outer loop for semidefinite `P`: `j0` holds the factor of
+    /// `P + rho I`; each step solves with `q - rho x_k`, warm-started from the last active set.
+    fn proximal(
+        &mut self,
+        prob: &Problem,
+        settings: &Settings,
+        initial: InitialActiveSet,
+        n_prev: usize,
+        cap: usize,
+    ) -> Result<(), SolveError> {
+        let n = prob.n;
+        let rho = self.state.shift;
+        let scale = max_diagonal(n, prob.p);
+        let qnorm = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // Borrow the two buffers out of `self` so a shifted problem can point at one of them.
+        let q_shift = core::mem::take(&mut self.q_shift);
+        let x_prev = core::mem::take(&mut self.x_prev);
+        x_prev[..n].fill(0.0);
+        let mut result = Err(SolveError::MaxIterations { iterations: 0 });
+        for step in 0..MAX_PROXIMAL_STEPS {
+            for i in 0..n {
+                q_shift[i] = prob.q[i] - rho * x_prev[i];
+            }
+            let shifted = Problem {
+                q: &q_shift[..n],
+                ..*prob
+            };
+            result = if step == 0 {
+                self.run(&shifted, settings, initial, n_prev, cap)
+            } else {
+                let k = self.state.n_active;
+                self.prev_active[..k].copy_from_slice(&self.active[..k]);
+                self.state.n_active = 0;
+                self.reset(&shifted);
+                self.run(&shifted, settings, InitialActiveSet::Previous, k, cap)
+            };
+            if result.is_err() {
+                break;
+            }
+            // The original problem's stationarity residual is rho (x_prev - x).
+            let mut dx = 0.0f64;
+            let mut xmax = 0.0f64;
+            for i in 0..n {
+                dx = dx.max((self.x[i] - x_prev[i]).abs());
+                xmax = xmax.max(self.x[i].abs());
+            }
+            x_prev[..n].copy_from_slice(&self.x[..n]);
+            if rho * dx <= 0.01 * settings.kkt_tolerance * (qnorm + scale * xmax) {
+                break;
+            }
+            if step + 1 == MAX_PROXIMAL_STEPS || self.state.iterations >= cap {
+                result = Err(SolveError::MaxIterations {
+                    iterations: self.state.iterations,
+                });
+            }
+        }
+        self.q_shift = q_shift;
+        self.x_prev = x_prev;
+        result
     }
 
     fn reset(&mut self, prob: &Problem) {

@@ -50,6 +50,8 @@ pub struct DynSolver {
     y_eq: Vec<f64>,
     y_ineq: Vec<f64>,
     y_bounds: Vec<f64>,
+    q_shift: Vec<f64>,
+    x_prev: Vec<f64>,
     state: State,
 }
 
@@ -77,6 +79,8 @@ impl DynSolver {
             y_eq: vec![0.0; me],
             y_ineq: vec![0.0; mi],
             y_bounds: vec![0.0; n],
+            q_shift: vec![0.0; n],
+            x_prev: vec![0.0; n],
             state: State::default(),
         }
     }
@@ -152,6 +156,8 @@ impl Storage for DynSolver {
             y_eq: &mut self.y_eq,
             y_ineq: &mut self.y_ineq,
             y_bounds: &mut self.y_bounds,
+            q_shift: &mut self.q_shift,
+            x_prev: &mut self.x_prev,
             state: &mut self.state,
         }
     }

@@ -7,26 +7,27 @@
 
 use crate::linalg::{axpy, dot, hypot, sqrt};
 
-/// Cholesky `P = L L'` (reading the lower triangle of the row-major `p`), then
+/// Cholesky `P + shift I = L L'` (reading the lower triangle of the row-major `p`), then
 /// `L^-1` row-major into `j0` — which is `J = L^-T` column-major. `scratch` (n*n) receives `L`.
 ///
 /// Fails with `(pivot, value)` when a pivot is not positive relative to the largest diagonal.
 pub(crate) fn cholesky_inverse(
     n: usize,
     p: &[f64],
+    shift: f64,
     scratch: &mut [f64],
     j0: &mut [f64],
     pivot_tolerance: f64,
 ) -> Result<(), (usize, f64)> {
     let l = &mut scratch[..n * n];
-    let max_diag = (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()));
+    let max_diag = max_diagonal(n, p);
     let tol = pivot_tolerance * max_diag;
     for i in 0..n {
         for k in 0..=i {
             let (done, row_i) = l.split_at_mut(i * n);
             let li = &row_i[..n];
             let s = if k == i {
-                p[i * n + i] - dot(&li[..i], &li[..i])
+                p[i * n + i] + shift - dot(&li[..i], &li[..i])
             } else {
                 p[i * n + k] - dot(&li[..k], &done[k * n..k * n + k])
             };
@@ -60,6 +61,11 @@ pub(crate) fn cholesky_inverse(
         xi[i] = inv;
     }
     Ok(())
+}
+
+/// `max_i |P_ii|`: the scale of `P` for pivot and proximal tolerances.
+pub(crate) fn max_diagonal(n: usize, p: &[f64]) -> f64 {
+    (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()))
 }
 
 /// The rotation `[c s; -s c]` that maps `(a, b)` to `(h, 0)`; `h = hypot(a, b) >= 0`.

@@ -93,6 +93,8 @@ pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize> {
     y_eq: [f64; ME],
     y_ineq: [f64; MI],
     y_bounds: [f64; N],
+    q_shift: [f64; N],
+    x_prev: [f64; N],
     state: State,
 }
 
@@ -124,6 +126,8 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
             y_eq: [0.0; ME],
             y_ineq: [0.0; MI],
             y_bounds: [0.0; N],
+            q_shift: [0.0; N],
+            x_prev: [0.0; N],
             state: State::default(),
         }
     }
@@ -172,6 +176,8 @@ impl<const N: usize, const ME: usize, const MI: usize> Storage for FixedSolver<N
             y_eq: &mut self.y_eq,
             y_ineq: &mut self.y_ineq,
             y_bounds: &mut self.y_bounds,
+            q_shift: &mut self.q_shift,
+            x_prev: &mut self.x_prev,
             state: &mut self.state,
         }
     }

@@ -244,6 +244,12 @@ pub struct Settings {
     pub dependency_tolerance: f64,
     /// Cholesky pivots below `pivot_tolerance * max |P_ii|` mean "not positive definite".
     pub pivot_tolerance: f64,
+    /// Positive semidefinite `P`: when the Cholesky factorization of `P` fails but that of
+    /// `P + 100 n eps max|P_ii| I` succeeds (so `P` is semidefinite up to rounding), solve by
+    /// the proximal-point outer loop with `rho = proximal * max |P_ii|`: each outer step
+    /// solves with `P + rho I` and `q - rho x_k`, warm-started, until `x` stops moving. The
+    /// final KKT check is on the original problem. `0` turns this off (`NotConvex` instead).
+    pub proximal: f64,
     /// Check KKT at the end and report [`SolveError::Inaccurate`] if it fails.
     pub verify: bool,
     /// Relative stationarity tolerance of the final check:
@@ -258,6 +264,7 @@ impl Default for Settings {
             primal_tolerance: 1e-9,
             dependency_tolerance: 1e-10,
             pivot_tolerance: 1e-14,
+            proximal: 1e-6,
             verify: true,
             kkt_tolerance: 1e-8,
         }

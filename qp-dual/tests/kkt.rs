@@ -1,0 +1,91 @@
+//! Property tests: random strictly convex problems (condition numbers to 1e6, 1 to 40
+//! variables, equalities, two-sided rows and bounds) built around a feasible point must solve
+//! to a KKT point no worse than that point.
+#![cfg(feature = "alloc")]
+
+mod common;
+
+use common::{check_kkt, objective, random_problem, Rng, Shape};
+use proptest::prelude::*;
+use qp_dual::DynSolver;
+
+fn shape() -> impl Strategy<Value = (u64, Shape)> {
+    (
+        any::<u64>(),
+        1usize..=40,
+        0.0f64..=1.0,
+        0usize..=80,
+        any::<bool>(),
+        0.0f64..=6.0,
+    )
+        .prop_map(|(seed, n, eq_frac, mi, bounds, log_cond)| {
+            let me = ((n as f64) * eq_frac * 0.8) as usize;
+            (
+                seed,
+                Shape {
+                    n,
+                    me,
+                    mi,
+                    bounds,
+                    cond: 10f64.powf(log_cond),
+                },
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400)))]
+
+    #[test]
+    fn random_feasible_problems_satisfy_kkt((seed, s) in shape()) {
+        let mut rng = Rng(seed);
+        let (owned, x0) = random_problem(&mut rng, s);
+        let prob = owned.view();
+        let mut solver = DynSolver::new(s.n, s.me, s.mi);
+        let sol = solver.solve(&prob);
+        let sol = match sol {
+            Ok(sol) => sol,
+            Err(e) => return Err(TestCaseError::fail(format!("{s:?}: {e}"))),
+        };
+        // Stationarity is relative to the data; cond 1e6 costs about 6 digits.
+        let tol = 1e-7;
+        if let Err(msg) = check_kkt(&prob, &sol, tol) {
+            return Err(TestCaseError::fail(format!("{s:?}: {msg}")));
+        }
+        let f_opt = objective(&prob, sol.x);
+        let f0 = objective(&prob, &x0);
+        prop_assert!(f_opt <= f0 + 1e-9 * (1.0 + f0.abs()), "objective {} worse than feasible point's {}", f_opt, f0);
+        prop_assert!((f_opt - sol.objective).abs() <= 1e-9 * (1.0 + f_opt.abs()));
+    }
+}
+
+/// The generator must make rows active (otherwise the property test would prove little).
+#[test]
+fn generated_problems_have_active_inequalities() {
+    let mut total_ineq_active = 0;
+    let mut total_iters = 0;
+    for seed in 0..200u64 {
+        let mut rng = Rng(seed);
+        let s = Shape {
+            n: 12,
+            me: 4,
+            mi: 16,
+            bounds: true,
+            cond: 1e3,
+        };
+        let (owned, _) = random_problem(&mut rng, s);
+        let mut solver = DynSolver::new(12, 4, 16);
+        let sol = solver.solve(&owned.view()).unwrap();
+        total_ineq_active += sol.active_set.iter().filter(|c| !c.is_equality()).count();
+        total_iters += sol.iterations;
+    }
+    eprintln!(
+        "mean active inequalities {}, mean iterations {}",
+        total_ineq_active as f64 / 200.0,
+        total_iters as f64 / 200.0
+    );
+    assert!(
+        total_ineq_active >= 2 * 200,
+        "too few active rows: {total_ineq_active}"
+    );
+}
