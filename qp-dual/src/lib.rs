@@ -43,8 +43,6 @@
 //! ```
 #![no_std]
 #![forbid(unsafe_code)]
-// `!(a > b)` is how the solver says "not greater, or NaN": keep it.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod active_set;
 mod factor;

@@ -46,7 +46,7 @@ pub fn objective(prob: &Problem, x: &[f64]) -> f64 {
     f
 }
 
-fn row<'a>(m: &'a [f64], n: usize, i: usize) -> &'a [f64] {
+fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
     &m[i * n..(i + 1) * n]
 }
 
