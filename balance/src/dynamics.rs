@@ -1,0 +1,709 @@
+//! Floating-base kinematics and dynamics: the [`Data`] workspace and the algorithms that fill
+//! it, in Pinocchio's conventions.
+//!
+//! # Conventions
+//!
+//! - `q = (p_B, quat_B [x, y, z, w], theta)`, `qd = (v_B, omega_B, thetad)`: the base twist is
+//!   expressed in the **base frame**, linear first (Pinocchio's free-flyer). The quaternion
+//!   is normalized when read. 26 velocity coordinates for the humanoid.
+//! - Equation of motion: `M(q) qdd + b(q, qd) + g(q) = S^T tau + sum_k J_k^T F_k`, where
+//!   `b` is the velocity term (RNEA with `qdd = 0` and no gravity) and `g` the gravity term
+//!   (RNEA with `qd = qdd = 0`; `g(q) = -J_com^T m g0`, so for an upright base its linear rows
+//!   are `+m |g0|` along the base z axis).
+//! - `A_B` = rows 0..6 of `M` (6 x nv), `C_B` = rows 0..6 of `b`, `G_B` = rows 0..6 of `g`.
+//!   `A_B qd` is the robot's spatial momentum in the base frame about the base origin,
+//!   `[linear; angular]`.
+//! - **Feet** (sole frames): the 6 x nv Jacobian `J_k` is *LOCAL* — it maps `qd` to the
+//!   sole frame's twist in the sole frame, linear first (Pinocchio `getFrameJacobian(...,
+//!   LOCAL)`). `Jdot_k qd` is the sole frame's *spatial* acceleration at `qdd = 0`, in the sole
+//!   frame (Pinocchio `getFrameAcceleration(..., LOCAL)` after `forwardKinematics(q, qd, 0)`),
+//!   so that the sole's spatial acceleration is `J_k qdd + Jdot_k qd`.
+//!   `P_c = [J_R[:, 0:6]^T  J_L[:, 0:6]^T]` (6 x 12) maps the sole wrenches
+//!   `F_k = [force; moment]` (in the sole frame, about the sole centre) to the base rows.
+//! - **Hands** (points): the 3 x nv Jacobian is the linear part in world axes
+//!   (*LOCAL_WORLD_ALIGNED*), and `Jdot qd` the point's *classical* linear acceleration at
+//!   `qdd = 0` (spatial linear acceleration plus `omega x v`), so that the point's
+//!   acceleration in world axes is `J qdd + Jdot qd`.
+//! - Centroidal momentum: linear momentum and angular momentum about the CoM, world axes.
+//!
+//! # Allocation
+//!
+//! [`Data::new`] allocates everything once; [`forward_kinematics`], [`compute_all`], [`crba`],
+//! [`rnea`], [`frame_jacobian`] and [`integrate_into`] allocate nothing.
+//!
+//! # Example
+//!
+//! ```
+//! use balance::{compute_all, initial_posture, Data, Model};
+//! use nalgebra::DVector;
+//!
+//! let model = Model::humanoid();
+//! let mut data = Data::new(&model);
+//! let q = initial_posture(&model).unwrap();
+//! let qd = DVector::zeros(model.nv());
+//! compute_all(&model, &mut data, &q, &qd);
+//!
+//! // Standing still: the base rows of the gravity term carry the weight (m g up, base axes).
+//! assert!((data.g_b()[2] - 6.0 * 9.81).abs() < 1e-9);
+//! assert!(data.c_b().norm() < 1e-12);
+//! // Both soles lie flat on the ground, the CoM is above the middle of the feet.
+//! for k in 0..2 {
+//!     assert!(data.sole_placement(k).translation.z.abs() < 1e-12);
+//! }
+//! assert!(data.com().xy().norm() < 1e-9);
+//! assert_eq!(data.sole_jacobian(0).shape(), (6, 26));
+//! assert_eq!(data.p_c().shape(), (6, 12));
+//! ```
+
+// The recursions index several per-body arrays by the same body number.
+#![allow(clippy::needless_range_loop)]
+
+use crate::model::{FrameId, Model, ModelError};
+use crate::spatial::{axis_angle, exp6, Force, Inertia, Motion, Se3};
+use nalgebra::{
+    DMatrix, DVector, Matrix3, Matrix3xX, Matrix6xX, Quaternion, UnitQuaternion, Vector3, Vector6,
+};
+
+/// Which axes a frame Jacobian is expressed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceFrame {
+    /// The frame's own axes, at its origin (Pinocchio `LOCAL`).
+    Local,
+    /// World axes, at the frame's origin (Pinocchio `LOCAL_WORLD_ALIGNED`).
+    LocalWorldAligned,
+}
+
+/// The workspace of the algorithms, sized from a [`Model`] once ([`Data::new`]).
+///
+/// All world-frame spatial quantities are expressed in world axes about the world origin.
+#[derive(Clone, Debug)]
+pub struct Data {
+    n: usize,
+    // Per body.
+    limi: Vec<Se3>,
+    omi: Vec<Se3>,
+    os: Vec<Motion>,
+    ov: Vec<Motion>,
+    oa: Vec<Motion>,
+    oinertia: Vec<Inertia>,
+    ocomposite: Vec<Inertia>,
+    oforce: Vec<Force>,
+    // Local RNEA scratch.
+    v: Vec<Motion>,
+    a: Vec<Motion>,
+    f: Vec<Force>,
+    // Per frame.
+    omf: Vec<Se3>,
+    // Outputs.
+    total_mass: f64,
+    com: Vector3<f64>,
+    com_velocity: Vector3<f64>,
+    momentum: Force,
+    a_b: Matrix6xX<f64>,
+    c_b: Vector6<f64>,
+    g_b: Vector6<f64>,
+    bias: DVector<f64>,
+    gravity: DVector<f64>,
+    mass_matrix: DMatrix<f64>,
+    tau: DVector<f64>,
+    feet: Vec<FrameId>,
+    hands: Vec<FrameId>,
+    feet_j: Vec<Matrix6xX<f64>>,
+    feet_jdot: Vec<Vector6<f64>>,
+    hands_j: Vec<Matrix3xX<f64>>,
+    hands_jdot: Vec<Vector3<f64>>,
+    p_c: Matrix6xX<f64>,
+    j_c: DMatrix<f64>,
+}
+
+impl Data {
+    /// Allocates the workspace for `model` (its feet and hands included).
+    pub fn new(model: &Model) -> Data {
+        let nb = model.bodies().len();
+        let nv = model.nv();
+        let nf = model.feet().len();
+        let nh = model.hands().len();
+        Data {
+            n: model.n_joints(),
+            limi: vec![Se3::identity(); nb],
+            omi: vec![Se3::identity(); nb],
+            os: vec![Motion::zero(); nb],
+            ov: vec![Motion::zero(); nb],
+            oa: vec![Motion::zero(); nb],
+            oinertia: vec![Inertia::zero(); nb],
+            ocomposite: vec![Inertia::zero(); nb],
+            oforce: vec![Force::zero(); nb],
+            v: vec![Motion::zero(); nb],
+            a: vec![Motion::zero(); nb],
+            f: vec![Force::zero(); nb],
+            omf: vec![Se3::identity(); model.frames().len()],
+            total_mass: model.total_mass(),
+            com: Vector3::zeros(),
+            com_velocity: Vector3::zeros(),
+            momentum: Force::zero(),
+            a_b: Matrix6xX::zeros(nv),
+            c_b: Vector6::zeros(),
+            g_b: Vector6::zeros(),
+            bias: DVector::zeros(nv),
+            gravity: DVector::zeros(nv),
+            mass_matrix: DMatrix::zeros(nv, nv),
+            tau: DVector::zeros(nv),
+            feet: model.feet().to_vec(),
+            hands: model.hands().to_vec(),
+            feet_j: vec![Matrix6xX::zeros(nv); nf],
+            feet_jdot: vec![Vector6::zeros(); nf],
+            hands_j: vec![Matrix3xX::zeros(nv); nh],
+            hands_jdot: vec![Vector3::zeros(); nh],
+            p_c: Matrix6xX::zeros(6 * nf),
+            j_c: DMatrix::zeros(6 * nf, model.n_joints()),
+        }
+    }
+
+    /// World placement of body `b` (0 = base), after [`forward_kinematics`].
+    pub fn body_placement(&self, b: usize) -> &Se3 {
+        &self.omi[b]
+    }
+    /// World placement of a frame, after [`forward_kinematics`].
+    pub fn frame_placement(&self, id: FrameId) -> &Se3 {
+        &self.omf[id.0]
+    }
+    /// Spatial velocity of body `b` in its own frame (linear first), after [`compute_all`].
+    pub fn body_velocity(&self, b: usize) -> Motion {
+        self.omi[b].act_inv_motion(&self.ov[b])
+    }
+    /// Total mass [kg].
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+    /// Centre of mass in world, after [`compute_all`] (or [`crba`]).
+    pub fn com(&self) -> Vector3<f64> {
+        self.com
+    }
+    /// Velocity of the centre of mass in world axes, after [`compute_all`].
+    pub fn com_velocity(&self) -> Vector3<f64> {
+        self.com_velocity
+    }
+    /// Centroidal momentum `[linear; angular about the CoM]` in world axes, after
+    /// [`compute_all`].
+    pub fn centroidal_momentum(&self) -> Vector6<f64> {
+        let lin = self.momentum.linear;
+        let ang = self.momentum.angular - self.com.cross(&lin);
+        Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+    }
+    /// `A_B`: rows 0..6 of the joint-space inertia matrix (6 x nv), after [`compute_all`] or
+    /// [`crba`].
+    pub fn a_b(&self) -> &Matrix6xX<f64> {
+        &self.a_b
+    }
+    /// `C_B`: rows 0..6 of the velocity bias `b(q, qd)`, after [`compute_all`].
+    pub fn c_b(&self) -> &Vector6<f64> {
+        &self.c_b
+    }
+    /// `G_B`: rows 0..6 of the gravity term `g(q)`, after [`compute_all`].
+    pub fn g_b(&self) -> &Vector6<f64> {
+        &self.g_b
+    }
+    /// The whole velocity bias `b(q, qd)` (RNEA, `qdd = 0`, no gravity), after
+    /// [`compute_all`].
+    pub fn bias(&self) -> &DVector<f64> {
+        &self.bias
+    }
+    /// The whole gravity term `g(q)`, after [`compute_all`].
+    pub fn gravity(&self) -> &DVector<f64> {
+        &self.gravity
+    }
+    /// The whole joint-space inertia matrix `M(q)`, after [`crba`] (not [`compute_all`]).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.mass_matrix
+    }
+    /// The generalized forces of the last [`rnea`] call.
+    pub fn tau(&self) -> &DVector<f64> {
+        &self.tau
+    }
+    /// Number of feet (sole frames) of the model.
+    pub fn n_feet(&self) -> usize {
+        self.feet.len()
+    }
+    /// Number of hand points of the model.
+    pub fn n_hands(&self) -> usize {
+        self.hands.len()
+    }
+    /// Foot `k`'s 6 x nv Jacobian, LOCAL (sole frame, linear first).
+    pub fn sole_jacobian(&self, k: usize) -> &Matrix6xX<f64> {
+        &self.feet_j[k]
+    }
+    /// Foot `k`'s `Jdot qd`: the sole frame's spatial acceleration at `qdd = 0`, LOCAL.
+    pub fn sole_jdot_qd(&self, k: usize) -> &Vector6<f64> {
+        &self.feet_jdot[k]
+    }
+    /// Foot `k`'s sole frame in world.
+    pub fn sole_placement(&self, k: usize) -> &Se3 {
+        &self.omf[self.feet[k].0]
+    }
+    /// Hand `k`'s 3 x nv linear Jacobian in world axes.
+    pub fn hand_jacobian(&self, k: usize) -> &Matrix3xX<f64> {
+        &self.hands_j[k]
+    }
+    /// Hand `k`'s classical linear acceleration at `qdd = 0`, world axes.
+    pub fn hand_jdot_qd(&self, k: usize) -> &Vector3<f64> {
+        &self.hands_jdot[k]
+    }
+    /// Hand `k`'s position in world.
+    pub fn hand_position(&self, k: usize) -> Vector3<f64> {
+        self.omf[self.hands[k].0].translation
+    }
+    /// `P_c = [J_1[:, 0:6]^T ... J_nf[:, 0:6]^T]` (6 x 6 nf; 6 x 12 for two feet): maps the
+    /// stacked sole wrenches to the base rows of the equation of motion.
+    pub fn p_c(&self) -> &Matrix6xX<f64> {
+        &self.p_c
+    }
+    /// The joint columns of the stacked sole Jacobians (6 nf x n; 12 x 20 for the humanoid).
+    pub fn contact_jacobian_joints(&self) -> &DMatrix<f64> {
+        &self.j_c
+    }
+}
+
+#[inline]
+fn check_len(what: &str, got: usize, want: usize) {
+    assert!(
+        got == want,
+        "{what} has length {got}, the model needs {want}"
+    );
+}
+
+#[inline]
+fn base_placement(q: &DVector<f64>) -> Se3 {
+    let quat = Quaternion::new(q[6], q[3], q[4], q[5]);
+    let rot = UnitQuaternion::from_quaternion(quat).to_rotation_matrix();
+    Se3::new(*rot.matrix(), Vector3::new(q[0], q[1], q[2]))
+}
+
+/// Forward kinematics: world placements of every body and frame for `q`, and the joints'
+/// world motion subspaces. Allocates nothing. Panics if `q.len() != model.nq()`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
+    check_len("q", q.len(), model.nq());
+    let bodies = model.bodies();
+    data.omi[0] = base_placement(q);
+    data.limi[0] = data.omi[0];
+    for b in 1..bodies.len() {
+        let body = &bodies[b];
+        let p = body.parent().unwrap_or(0);
+        let jp = body.joint_placement();
+        let lm = Se3::new(
+            jp.rotation * axis_angle(body.axis(), q[6 + b]),
+            jp.translation,
+        );
+        data.limi[b] = lm;
+        let om = data.omi[p].compose(&lm);
+        let aw = om.rotation * body.axis();
+        data.os[b] = Motion::new(om.translation.cross(&aw), aw);
+        data.omi[b] = om;
+    }
+    for (i, frame) in model.frames().iter().enumerate() {
+        data.omf[i] = data.omi[frame.body()].compose(frame.placement());
+    }
+}
+
+/// Everything the balance controllers need for one state, allocation-free:
+/// forward kinematics of all bodies and frames; CoM, its velocity and the centroidal
+/// momentum; `A_B` (via composite rigid-body inertias), `C_B` and the whole bias `b`,
+/// `G_B` and the whole gravity term `g`; for every foot the LOCAL 6 x nv Jacobian and
+/// `Jdot qd`, `P_c` and the stacked joint part; for every hand the world-axes 3 x nv linear
+/// Jacobian and classical `Jdot qd`. (The whole `M` is [`crba`]'s.)
+///
+/// Panics if `q.len() != model.nq()` or `qd.len() != model.nv()`.
+pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) {
+    check_len("qd", qd.len(), model.nv());
+    forward_kinematics(model, data, q);
+    let bodies = model.bodies();
+    let nb = bodies.len();
+
+    // Velocities and accelerations at qdd = 0 (world frame, about the world origin).
+    let base_twist = Motion::new(
+        Vector3::new(qd[0], qd[1], qd[2]),
+        Vector3::new(qd[3], qd[4], qd[5]),
+    );
+    data.ov[0] = data.omi[0].act_motion(&base_twist);
+    data.oa[0] = Motion::zero();
+    for b in 1..nb {
+        let p = bodies[b].parent().unwrap_or(0);
+        let sq = data.os[b] * qd[5 + b];
+        let v = data.ov[p] + sq;
+        data.oa[b] = data.oa[p] + v.cross_motion(&sq);
+        data.ov[b] = v;
+    }
+
+    // Inertias, momenta and bias forces.
+    let mut momentum = Force::zero();
+    for b in 0..nb {
+        let inertia = bodies[b].inertia().transformed(&data.omi[b]);
+        let h = inertia.mul_motion(&data.ov[b]);
+        momentum += h;
+        data.oforce[b] = inertia.mul_motion(&data.oa[b]) + data.ov[b].cross_force(&h);
+        data.oinertia[b] = inertia;
+        data.ocomposite[b] = inertia;
+    }
+    for b in (1..nb).rev() {
+        let p = bodies[b].parent().unwrap_or(0);
+        let ic = data.ocomposite[b];
+        data.ocomposite[p] += ic;
+        let f = data.oforce[b];
+        data.oforce[p] += f;
+    }
+    let total = data.ocomposite[0];
+    data.total_mass = total.mass;
+    data.com = total.com();
+    data.momentum = momentum;
+    data.com_velocity = momentum.linear / total.mass;
+
+    let a_up = -model.gravity();
+    let base = data.omi[0];
+    // Joint columns of A_B, joint entries of b and g.
+    for b in 1..nb {
+        let s = data.os[b];
+        let ic = &data.ocomposite[b];
+        let col = base.act_inv_force(&ic.mul_motion(&s)).to_vector();
+        data.a_b.set_column(5 + b, &col);
+        data.bias[5 + b] = s.dot(&data.oforce[b]);
+        let gf = Force::new(a_up * ic.mass, ic.first_moment.cross(&a_up));
+        data.gravity[5 + b] = s.dot(&gf);
+    }
+    // Base block of A_B: the composite inertia of the whole robot in the base frame.
+    base_block(&base, &total, &mut data.a_b);
+    data.c_b = base.act_inv_force(&data.oforce[0]).to_vector();
+    let g0 = Force::new(a_up * total.mass, total.first_moment.cross(&a_up));
+    data.g_b = base.act_inv_force(&g0).to_vector();
+    for k in 0..6 {
+        data.bias[k] = data.c_b[k];
+        data.gravity[k] = data.g_b[k];
+    }
+
+    // Feet.
+    for k in 0..data.feet.len() {
+        let id = data.feet[k];
+        let body = model.frame(id).body();
+        let omf = data.omf[id.0];
+        local_jacobian_support(
+            model,
+            &data.omi[0],
+            &data.os,
+            body,
+            &omf,
+            &mut data.feet_j[k],
+        );
+        data.feet_jdot[k] = omf.act_inv_motion(&data.oa[body]).to_vector();
+    }
+    let n = data.n;
+    for k in 0..data.feet.len() {
+        for r in 0..6 {
+            for c in 0..6 {
+                data.p_c[(c, 6 * k + r)] = data.feet_j[k][(r, c)];
+            }
+            for j in 0..n {
+                data.j_c[(6 * k + r, j)] = data.feet_j[k][(r, 6 + j)];
+            }
+        }
+    }
+
+    // Hands.
+    for k in 0..data.hands.len() {
+        let id = data.hands[k];
+        let body = model.frame(id).body();
+        let p = data.omf[id.0].translation;
+        let jac = &mut data.hands_j[k];
+        for c in 0..6 {
+            let e = unit_motion(c);
+            let m = base.act_motion(&e);
+            jac.set_column(c, &(m.linear + m.angular.cross(&p)));
+        }
+        let mut b = body;
+        while b != 0 {
+            let s = data.os[b];
+            jac.set_column(5 + b, &(s.linear + s.angular.cross(&p)));
+            b = bodies[b].parent().unwrap_or(0);
+        }
+        let v = data.ov[body];
+        let a = data.oa[body];
+        let vp = v.linear + v.angular.cross(&p);
+        data.hands_jdot[k] = a.linear + a.angular.cross(&p) + v.angular.cross(&vp);
+    }
+}
+
+#[inline]
+fn unit_motion(k: usize) -> Motion {
+    let mut m = Motion::zero();
+    if k < 3 {
+        m.linear[k] = 1.0;
+    } else {
+        m.angular[k - 3] = 1.0;
+    }
+    m
+}
+
+/// Writes columns 0..6 of `A_B`: the whole robot's composite inertia (given in world) as a
+/// 6x6 matrix in the base frame.
+fn base_block(base: &Se3, total: &Inertia, a_b: &mut Matrix6xX<f64>) {
+    for k in 0..6 {
+        let m = base.act_motion(&unit_motion(k));
+        let col = base.act_inv_force(&total.mul_motion(&m)).to_vector();
+        a_b.set_column(k, &col);
+    }
+}
+
+/// Writes the base columns and the columns of the joints supporting `body` of the LOCAL
+/// Jacobian of a frame placed at `omf` on `body`. Other columns are left untouched.
+fn local_jacobian_support(
+    model: &Model,
+    base: &Se3,
+    os: &[Motion],
+    body: usize,
+    omf: &Se3,
+    jac: &mut Matrix6xX<f64>,
+) {
+    let fm0 = omf.inv_compose(base);
+    for c in 0..6 {
+        let m = fm0.act_motion(&unit_motion(c));
+        jac.set_column(c, &m.to_vector());
+    }
+    let mut b = body;
+    while b != 0 {
+        let m = omf.act_inv_motion(&os[b]);
+        jac.set_column(5 + b, &m.to_vector());
+        b = model.bodies()[b].parent().unwrap_or(0);
+    }
+}
+
+/// The 6 x nv Jacobian of any frame, after [`forward_kinematics`] (or [`compute_all`]):
+/// `Local` gives the frame's twist in its own axes, `LocalWorldAligned` the twist at the
+/// frame origin in world axes; linear first in both. Allocates nothing.
+pub fn frame_jacobian(
+    model: &Model,
+    data: &Data,
+    frame: FrameId,
+    reference: ReferenceFrame,
+    out: &mut Matrix6xX<f64>,
+) {
+    check_len("Jacobian output", out.ncols(), model.nv());
+    out.fill(0.0);
+    let body = model.frame(frame).body();
+    let omf = data.omf[frame.0];
+    match reference {
+        ReferenceFrame::Local => {
+            local_jacobian_support(model, &data.omi[0], &data.os, body, &omf, out)
+        }
+        ReferenceFrame::LocalWorldAligned => {
+            let aligned = Se3::new(Matrix3::identity(), omf.translation);
+            local_jacobian_support(model, &data.omi[0], &data.os, body, &aligned, out);
+        }
+    }
+}
+
+/// The whole joint-space inertia matrix `M(q)` by the composite-rigid-body algorithm (also
+/// refreshes forward kinematics, `A_B` and the CoM). Allocates nothing.
+pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
+    forward_kinematics(model, data, q);
+    let bodies = model.bodies();
+    let nb = bodies.len();
+    for b in 0..nb {
+        let inertia = bodies[b].inertia().transformed(&data.omi[b]);
+        data.oinertia[b] = inertia;
+        data.ocomposite[b] = inertia;
+    }
+    for b in (1..nb).rev() {
+        let p = bodies[b].parent().unwrap_or(0);
+        let ic = data.ocomposite[b];
+        data.ocomposite[p] += ic;
+    }
+    let total = data.ocomposite[0];
+    data.com = total.com();
+    let base = data.omi[0];
+    base_block(&base, &total, &mut data.a_b);
+    data.mass_matrix.fill(0.0);
+    for b in 1..nb {
+        let f = data.ocomposite[b].mul_motion(&data.os[b]);
+        let mut a = b;
+        while a != 0 {
+            let m = data.os[a].dot(&f);
+            data.mass_matrix[(5 + a, 5 + b)] = m;
+            data.mass_matrix[(5 + b, 5 + a)] = m;
+            a = bodies[a].parent().unwrap_or(0);
+        }
+        let col = base.act_inv_force(&f).to_vector();
+        data.a_b.set_column(5 + b, &col);
+    }
+    for r in 0..6 {
+        for c in 0..model.nv() {
+            let v = data.a_b[(r, c)];
+            data.mass_matrix[(r, c)] = v;
+            data.mass_matrix[(c, r)] = v;
+        }
+    }
+    &data.mass_matrix
+}
+
+/// Inverse dynamics by the recursive Newton-Euler algorithm in body frames, with gravity:
+/// `tau = M qdd + b(q, qd) + g(q)`. The first six entries are the wrench on the base (base
+/// frame, `[force; moment]`). Allocates nothing. Also written to [`Data::tau`].
+///
+/// This is an implementation independent of [`compute_all`]'s world-frame recursions (it
+/// serves as their check in the tests).
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &DVector<f64>,
+    qd: &DVector<f64>,
+    qdd: &DVector<f64>,
+) -> &'d DVector<f64> {
+    check_len("q", q.len(), model.nq());
+    check_len("qd", qd.len(), model.nv());
+    check_len("qdd", qdd.len(), model.nv());
+    let bodies = model.bodies();
+    let nb = bodies.len();
+    let base = base_placement(q);
+    let g_base = base.rotation.transpose() * (-model.gravity());
+    data.v[0] = Motion::new(
+        Vector3::new(qd[0], qd[1], qd[2]),
+        Vector3::new(qd[3], qd[4], qd[5]),
+    );
+    data.a[0] = Motion::new(
+        Vector3::new(qdd[0], qdd[1], qdd[2]) + g_base,
+        Vector3::new(qdd[3], qdd[4], qdd[5]),
+    );
+    {
+        let i = bodies[0].inertia();
+        let (v, a) = (data.v[0], data.a[0]);
+        data.f[0] = i.mul_motion(&a) + v.cross_force(&i.mul_motion(&v));
+    }
+    for b in 1..nb {
+        let body = &bodies[b];
+        let p = body.parent().unwrap_or(0);
+        let jp = body.joint_placement();
+        let lm = Se3::new(
+            jp.rotation * axis_angle(body.axis(), q[6 + b]),
+            jp.translation,
+        );
+        data.limi[b] = lm;
+        let s = Motion::new(Vector3::zeros(), *body.axis());
+        let sq = s * qd[5 + b];
+        let v = lm.act_inv_motion(&data.v[p]) + sq;
+        let a = lm.act_inv_motion(&data.a[p]) + s * qdd[5 + b] + v.cross_motion(&sq);
+        let i = body.inertia();
+        data.f[b] = i.mul_motion(&a) + v.cross_force(&i.mul_motion(&v));
+        data.v[b] = v;
+        data.a[b] = a;
+    }
+    for b in (1..nb).rev() {
+        let body = &bodies[b];
+        let p = body.parent().unwrap_or(0);
+        data.tau[5 + b] = body.axis().dot(&data.f[b].angular);
+        let fp = data.limi[b].act_force(&data.f[b]);
+        data.f[p] += fp;
+    }
+    let f0 = data.f[0].to_vector();
+    for k in 0..6 {
+        data.tau[k] = f0[k];
+    }
+    &data.tau
+}
+
+/// `q (+) dq`: the configuration reached from `q` moving with constant velocity `dq` for unit
+/// time (pass `qd * dt`). The base follows the SE(3) exponential of its body twist,
+/// `M_B <- M_B exp6(dq[0..6])` (Pinocchio's free-flyer `integrate`), so its orientation stays
+/// on SO(3); the joints add. Allocates the result; see [`integrate_into`].
+pub fn integrate(model: &Model, q: &DVector<f64>, dq: &DVector<f64>) -> DVector<f64> {
+    let mut out = q.clone();
+    integrate_into(model, q, dq, &mut out);
+    out
+}
+
+/// [`integrate`] into a preallocated `out` (allocation-free).
+pub fn integrate_into(model: &Model, q: &DVector<f64>, dq: &DVector<f64>, out: &mut DVector<f64>) {
+    check_len("q", q.len(), model.nq());
+    check_len("dq", dq.len(), model.nv());
+    check_len("out", out.len(), model.nq());
+    let quat = UnitQuaternion::from_quaternion(Quaternion::new(q[6], q[3], q[4], q[5]));
+    let step = exp6(&Motion::new(
+        Vector3::new(dq[0], dq[1], dq[2]),
+        Vector3::new(dq[3], dq[4], dq[5]),
+    ));
+    let p = Vector3::new(q[0], q[1], q[2]) + quat * step.translation;
+    let dquat = UnitQuaternion::from_scaled_axis(Vector3::new(dq[3], dq[4], dq[5]));
+    let new = quat * dquat;
+    let c = new.coords; // [x, y, z, w]
+    out[0] = p.x;
+    out[1] = p.y;
+    out[2] = p.z;
+    out[3] = c.x;
+    out[4] = c.y;
+    out[5] = c.z;
+    out[6] = c.w;
+    for j in 0..model.n_joints() {
+        out[7 + j] = q[7 + j] + dq[6 + j];
+    }
+}
+
+/// Knee bend of [`initial_posture`] [rad].
+pub const INITIAL_KNEE_BEND: f64 = 0.6;
+/// Elbow bend of [`initial_posture`] [rad] (the arms are not straight, which would make the
+/// hand Jacobians singular).
+pub const INITIAL_ELBOW_BEND: f64 = 0.5;
+
+/// A bent-knee standing posture for the humanoid (or any model with its joint names and two
+/// feet): knees at [`INITIAL_KNEE_BEND`], hip and ankle pitch such that the soles stay flat
+/// with an upright base and the CoM is above the midpoint of the two sole centres; elbows at
+/// [`INITIAL_ELBOW_BEND`] (forearms forward); other joints 0. The base is then placed so that
+/// both soles lie on the ground plane z = 0 and the soles' midpoint is at the world origin.
+///
+/// Errors with [`ModelError::UnknownJoint`] or [`ModelError::UnknownFrame`] if the model lacks
+/// the humanoid's pitch joints or its two feet.
+pub fn initial_posture(model: &Model) -> Result<DVector<f64>, ModelError> {
+    if model.feet().len() != 2 {
+        return Err(ModelError::UnknownFrame(
+            crate::model::DEFAULT_FEET[0].into(),
+        ));
+    }
+    let idx = |n: &str| model.joint_index(n);
+    let knees = [idx("r_knee_pitch")?, idx("l_knee_pitch")?];
+    let hips = [idx("r_hip_pitch")?, idx("l_hip_pitch")?];
+    let ankles = [idx("r_ankle_pitch")?, idx("l_ankle_pitch")?];
+    let elbows = [idx("r_elbow_pitch").ok(), idx("l_elbow_pitch").ok()];
+    let mut data = Data::new(model);
+    let mut q = model.neutral();
+    let qd = DVector::zeros(model.nv());
+    let set = |q: &mut DVector<f64>, hip: f64| {
+        for k in 0..2 {
+            q[7 + knees[k]] = INITIAL_KNEE_BEND;
+            q[7 + hips[k]] = hip;
+            q[7 + ankles[k]] = -(hip + INITIAL_KNEE_BEND);
+            if let Some(e) = elbows[k] {
+                q[7 + e] = -INITIAL_ELBOW_BEND;
+            }
+        }
+    };
+    let offset = |q: &DVector<f64>, data: &mut Data| -> (f64, Vector3<f64>) {
+        compute_all(model, data, q, &qd);
+        let mid = (data.sole_placement(0).translation + data.sole_placement(1).translation) * 0.5;
+        (data.com().x - mid.x, mid)
+    };
+    // Secant iterations on the hip pitch.
+    let (mut h0, mut h1) = (-0.5 * INITIAL_KNEE_BEND, -0.5 * INITIAL_KNEE_BEND + 0.02);
+    set(&mut q, h0);
+    let (mut f0, _) = offset(&q, &mut data);
+    for _ in 0..30 {
+        set(&mut q, h1);
+        let (f1, _) = offset(&q, &mut data);
+        if f1.abs() < 1e-13 || (f1 - f0).abs() < 1e-300 {
+            break;
+        }
+        let h2 = h1 - f1 * (h1 - h0) / (f1 - f0);
+        h0 = h1;
+        f0 = f1;
+        h1 = h2;
+    }
+    set(&mut q, h1);
+    let (_, mid) = offset(&q, &mut data);
+    q[0] -= mid.x;
+    q[1] -= mid.y;
+    q[2] -= mid.z;
+    Ok(q)
+}
