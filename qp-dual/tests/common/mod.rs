@@ -67,7 +67,12 @@ fn finite_upper(v: f64) -> bool {
 pub fn check_kkt(prob: &Problem, sol: &Solution, tol: f64) -> Result<(), String> {
     let n = prob.n;
     let x = sol.x;
-    let xnorm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // The size of x the data implies (|q| / |P|) joins |x|: rows through x = 0 are then
+    // judged with a tolerance at the rounding level of the data rather than of zero.
+    let pmax = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let xnorm =
+        x.iter().map(|v| v * v).sum::<f64>().sqrt() + if pmax > 0.0 { qmax / pmax } else { 0.0 };
     // Stationarity.
     let mut res = vec![0.0; n];
     let mut abs = vec![0.0; n];

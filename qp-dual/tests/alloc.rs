@@ -1,0 +1,97 @@
+//! No allocation in the solve path: a counting global allocator watches the fixed-size
+//! solver (and the runtime-sized one after its workspace exists).
+#![cfg(feature = "alloc")]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use common::{random_problem, Rng, Shape};
+use qp_dual::{DynSolver, FixedProblem, FixedSolver, InitialActiveSet, WarmStart};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: forwarding the caller's layout to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: ptr came from System.alloc with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn solves_allocate_nothing() {
+    // Build problems (allocating) first.
+    let mut rng = Rng(1);
+    let s = Shape {
+        n: 12,
+        me: 6,
+        mi: 8,
+        bounds: true,
+        cond: 100.0,
+    };
+    let problems: Vec<_> = (0..20).map(|_| random_problem(&mut rng, s).0).collect();
+    let fixed: Vec<FixedProblem<12, 6, 8>> = problems
+        .iter()
+        .map(|o| {
+            let mut qp = FixedProblem::default();
+            for i in 0..12 {
+                qp.p[i].copy_from_slice(&o.p[i * 12..(i + 1) * 12]);
+            }
+            qp.q.copy_from_slice(&o.q);
+            for i in 0..6 {
+                qp.a[i].copy_from_slice(&o.a[i * 12..(i + 1) * 12]);
+            }
+            qp.b.copy_from_slice(&o.b);
+            for i in 0..8 {
+                qp.c[i].copy_from_slice(&o.c[i * 12..(i + 1) * 12]);
+            }
+            qp.l.copy_from_slice(&o.l);
+            qp.u.copy_from_slice(&o.u);
+            qp.lb.copy_from_slice(&o.lb);
+            qp.ub.copy_from_slice(&o.ub);
+            qp
+        })
+        .collect();
+    let mut fixed_solver = FixedSolver::<12, 6, 8>::new();
+    let mut dyn_solver = DynSolver::new(12, 6, 8);
+    let warm = WarmStart {
+        reuse_factorization: true,
+        active_set: InitialActiveSet::Previous,
+    };
+    let mut solved = 0;
+    let count = allocations_during(|| {
+        for (qp, o) in fixed.iter().zip(&problems) {
+            solved += fixed_solver.solve(qp).is_ok() as usize;
+            solved += fixed_solver.solve_warm(qp, &warm).is_ok() as usize;
+            solved += dyn_solver.solve(&o.view()).is_ok() as usize;
+            solved += dyn_solver.solve_warm(&o.view(), &warm).is_ok() as usize;
+        }
+        // Error paths too.
+        let mut bad = fixed[0].clone();
+        bad.q[0] = f64::NAN;
+        assert!(fixed_solver.solve(&bad).is_err());
+        bad.q[0] = 0.0;
+        bad.p[0][0] = -1.0;
+        assert!(fixed_solver.solve(&bad).is_err());
+    });
+    assert_eq!(solved, 80);
+    assert_eq!(count, 0, "the solve path allocated {count} times");
+    // The counter works: a Vec allocates.
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 10]))) > 0);
+}
