@@ -231,7 +231,8 @@ fn every_invalid_input_is_named() {
     use InputErrorKind::*;
     let nan = f64::NAN;
     base().view().validate(true).unwrap();
-    let cases: Vec<(Box<dyn Fn(&mut Owned)>, Field, usize, InputErrorKind)> = vec![
+    type Case = (Box<dyn Fn(&mut Owned)>, Field, usize, InputErrorKind);
+    let cases: Vec<Case> = vec![
         (Box::new(|o| o.p[3] = nan), Field::P, 3, NotFinite),
         (Box::new(|o| o.p[0] = INF), Field::P, 0, NotFinite),
         (Box::new(|o| o.q[1] = nan), Field::Q, 1, NotFinite),
