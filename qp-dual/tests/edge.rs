@@ -231,7 +231,7 @@ fn every_invalid_input_is_named() {
     use InputErrorKind::*;
     let nan = f64::NAN;
     base().view().validate(true).unwrap();
-    type Case = (Box<dyn Fn(&mut Owned)>, Field, usize, InputErrorKind);
+    type Case<'a> = (Box<dyn Fn(&mut Owned) + 'a>, Field, usize, InputErrorKind);
     let cases: Vec<Case> = vec![
         (Box::new(|o| o.p[3] = nan), Field::P, 3, NotFinite),
         (Box::new(|o| o.p[0] = INF), Field::P, 0, NotFinite),
