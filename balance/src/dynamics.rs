@@ -284,24 +284,50 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
     check_len("q", q.len(), model.nq());
     let bodies = model.bodies();
     data.omi[0] = base_placement(q);
-    data.limi[0] = data.omi[0];
     for b in 1..bodies.len() {
         let body = &bodies[b];
         let p = body.parent().unwrap_or(0);
         let jp = body.joint_placement();
-        let lm = Se3::new(
-            jp.rotation * axis_angle(body.axis(), q[6 + b]),
-            jp.translation,
+        let parent = data.omi[p];
+        let angle = q[6 + b];
+        let rotation = match body.fast_axis() {
+            Some((k, sign)) => rotate_columns(&parent.rotation, k, sign * angle),
+            None => parent.rotation * jp.rotation * axis_angle(body.axis(), angle),
+        };
+        let om = Se3::new(
+            rotation,
+            parent.rotation * jp.translation + parent.translation,
         );
-        data.limi[b] = lm;
-        let om = data.omi[p].compose(&lm);
-        let aw = om.rotation * body.axis();
+        let aw = match body.fast_axis() {
+            Some((k, sign)) => om.rotation.column(k) * sign,
+            None => om.rotation * body.axis(),
+        };
         data.os[b] = Motion::new(om.translation.cross(&aw), aw);
         data.omi[b] = om;
     }
     for (i, frame) in model.frames().iter().enumerate() {
-        data.omf[i] = data.omi[frame.body()].compose(frame.placement());
+        data.omf[i] = if frame.is_body_frame() {
+            data.omi[frame.body()]
+        } else {
+            data.omi[frame.body()].compose(frame.placement())
+        };
     }
+}
+
+/// `r * R_k(angle)` for the rotation `R_k` about coordinate axis `k`: two columns mix.
+#[inline]
+fn rotate_columns(r: &Matrix3<f64>, k: usize, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (i, j) = match k {
+        0 => (1, 2),
+        1 => (2, 0),
+        _ => (0, 1),
+    };
+    let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+    let mut out = *r;
+    out.set_column(i, &(ci * c + cj * s));
+    out.set_column(j, &(cj * c - ci * s));
+    out
 }
 
 /// Everything the balance controllers need for one state, allocation-free:
@@ -336,7 +362,7 @@ pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVecto
     // Inertias, momenta and bias forces.
     let mut momentum = Force::zero();
     for b in 0..nb {
-        let inertia = bodies[b].inertia().transformed(&data.omi[b]);
+        let inertia = bodies[b].central_inertia().placed(&data.omi[b]);
         let h = inertia.mul_motion(&data.ov[b]);
         momentum += h;
         data.oforce[b] = inertia.mul_motion(&data.oa[b]) + data.ov[b].cross_force(&h);
@@ -395,13 +421,14 @@ pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVecto
     }
     let n = data.n;
     for k in 0..data.feet.len() {
-        for r in 0..6 {
-            for c in 0..6 {
-                data.p_c[(c, 6 * k + r)] = data.feet_j[k][(r, c)];
-            }
-            for j in 0..n {
-                data.j_c[(6 * k + r, j)] = data.feet_j[k][(r, 6 + j)];
-            }
+        let jk = &data.feet_j[k];
+        data.p_c
+            .fixed_view_mut::<6, 6>(0, 6 * k)
+            .copy_from(&jk.fixed_view::<6, 6>(0, 0).transpose());
+        for j in 0..n {
+            data.j_c
+                .fixed_view_mut::<6, 1>(6 * k, j)
+                .copy_from(&jk.fixed_view::<6, 1>(0, 6 + j));
         }
     }
 
@@ -505,7 +532,7 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMat
     let bodies = model.bodies();
     let nb = bodies.len();
     for b in 0..nb {
-        let inertia = bodies[b].inertia().transformed(&data.omi[b]);
+        let inertia = bodies[b].central_inertia().placed(&data.omi[b]);
         data.oinertia[b] = inertia;
         data.ocomposite[b] = inertia;
     }

@@ -35,7 +35,7 @@
 //! assert!(model.frame_id("no_such_frame").is_err());
 //! ```
 
-use crate::spatial::{rpy, Inertia, Se3};
+use crate::spatial::{rpy, CentralInertia, Inertia, Se3};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 use std::fmt;
@@ -213,9 +213,20 @@ pub struct Body {
     placement: Se3,
     axis: Vector3<f64>,
     inertia: Inertia,
+    central: CentralInertia,
+    /// `Some((k, sign))` when the joint placement has no rotation and the axis is `sign e_k`:
+    /// forward kinematics then rotates two columns instead of multiplying matrices.
+    fast_axis: Option<(usize, f64)>,
 }
 
 impl Body {
+    pub(crate) fn fast_axis(&self) -> Option<(usize, f64)> {
+        self.fast_axis
+    }
+    /// The body's inertia as mass, CoM and inertia about the CoM (body frame).
+    pub fn central_inertia(&self) -> &CentralInertia {
+        &self.central
+    }
     /// The URDF name of the body's link.
     pub fn name(&self) -> &str {
         &self.name
@@ -245,6 +256,7 @@ pub struct Frame {
     name: String,
     body: usize,
     placement: Se3,
+    identity: bool,
 }
 
 impl Frame {
@@ -259,6 +271,10 @@ impl Frame {
     /// Its placement in the body's frame.
     pub fn placement(&self) -> &Se3 {
         &self.placement
+    }
+    /// Whether the frame is its body's own frame (identity placement).
+    pub fn is_body_frame(&self) -> bool {
+        self.identity
     }
 }
 
@@ -593,6 +609,8 @@ impl Model {
             placement: Se3::identity(),
             axis: Vector3::zeros(),
             inertia: Inertia::zero(),
+            central: CentralInertia::default(),
+            fast_axis: None,
         });
         has_inertial.push(false);
         link_body[root] = Some((0, Se3::identity()));
@@ -605,6 +623,7 @@ impl Model {
                 name: links[l].name.clone(),
                 body,
                 placement: in_body,
+                identity: in_body == Se3::identity(),
             });
             if let Some((mass, com_frame, i_com)) = &links[l].inertial {
                 let p = in_body.compose(com_frame);
@@ -623,6 +642,8 @@ impl Model {
                         placement: in_body.compose(&joint.origin),
                         axis: joint.axis,
                         inertia: Inertia::zero(),
+                        central: CentralInertia::default(),
+                        fast_axis: None,
                     });
                     has_inertial.push(false);
                     joint_names.push(joint.name.clone());
@@ -662,6 +683,18 @@ impl Model {
             total_mass: 0.0,
         };
         model.renumber_depth_first();
+        for body in model.bodies.iter_mut() {
+            body.central = CentralInertia::from_inertia(&body.inertia);
+        }
+        for body in model.bodies.iter_mut().skip(1) {
+            if body.placement.rotation == Matrix3::identity() {
+                body.fast_axis = (0..3).find_map(|k| {
+                    let a = body.axis;
+                    let others = (0..3).filter(|&i| i != k).all(|i| a[i] == 0.0);
+                    (others && a[k].abs() == 1.0).then_some((k, a[k]))
+                });
+            }
+        }
         model.frame_index = model
             .frames
             .iter()

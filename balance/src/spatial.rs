@@ -386,6 +386,57 @@ impl Inertia {
     }
 }
 
+/// A rigid-body inertia given by mass, centre of mass and rotational inertia about the
+/// centre of mass: the cheapest form to move to another frame ([`CentralInertia::placed`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CentralInertia {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Centre of mass.
+    pub com: Vector3<f64>,
+    /// Rotational inertia about the centre of mass (symmetric).
+    pub about_com: Matrix3<f64>,
+}
+
+impl CentralInertia {
+    /// From an [`Inertia`] about a frame origin.
+    pub fn from_inertia(i: &Inertia) -> Self {
+        Self {
+            mass: i.mass,
+            com: i.com(),
+            about_com: i.inertia_about_com(),
+        }
+    }
+
+    /// This inertia (given in frame `b`) as an [`Inertia`] about the origin of frame `a`, in
+    /// `a`'s axes, for `aMb = m`. Equal to `Inertia::from(self).transformed(m)`, cheaper.
+    #[inline]
+    pub fn placed(&self, m: &Se3) -> Inertia {
+        let r = &m.rotation;
+        let c = r * self.com + m.translation;
+        let ri = r * self.about_com;
+        let mut rot = Matrix3::zeros();
+        let mc2 = self.mass * c.norm_squared();
+        for i in 0..3 {
+            for j in i..3 {
+                let mut v =
+                    ri[(i, 0)] * r[(j, 0)] + ri[(i, 1)] * r[(j, 1)] + ri[(i, 2)] * r[(j, 2)];
+                v -= self.mass * c[i] * c[j];
+                if i == j {
+                    v += mc2;
+                }
+                rot[(i, j)] = v;
+                rot[(j, i)] = v;
+            }
+        }
+        Inertia {
+            mass: self.mass,
+            first_moment: c * self.mass,
+            rotational: rot,
+        }
+    }
+}
+
 impl Add for Inertia {
     type Output = Inertia;
     #[inline]
@@ -546,6 +597,10 @@ mod tests {
         let back = body.transformed(&m).transformed(&m.inverse());
         assert!((back.rotational - body.rotational).norm() < 1e-12);
         assert!((back.inertia_about_com() - body.inertia_about_com()).norm() < 1e-12);
+        let placed = CentralInertia::from_inertia(&body).placed(&m);
+        let direct = body.transformed(&m);
+        assert!((placed.rotational - direct.rotational).norm() < 1e-12);
+        assert!((placed.first_moment - direct.first_moment).norm() < 1e-12);
         // Matrix form agrees with mul_motion.
         let mv = body.to_matrix() * v_b.to_vector();
         assert!((mv - body.mul_motion(&v_b).to_vector()).norm() < 1e-12);

@@ -15,12 +15,8 @@ fn run(args: &[&str], stdin: &str) -> (i32, String, String) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
+    // The command may fail (and exit) before reading its input: ignore a broken pipe.
+    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
     let out = child.wait_with_output().unwrap();
     (
         out.status.code().unwrap_or(-1),
@@ -117,8 +113,8 @@ fn dynamics_on_the_shipped_model_matches_the_library() {
         assert!((gb[k] - data.g_b()[k]).abs() < 1e-12);
     }
     let jd = vector(&feet["l_sole"]["Jdot_qd"]);
-    for k in 0..6 {
-        assert!((jd[k] - data.sole_jdot_qd(1)[k]).abs() < 1e-12);
+    for (k, x) in jd.iter().enumerate() {
+        assert!((x - data.sole_jdot_qd(1)[k]).abs() < 1e-12);
     }
     assert_eq!(vector(&v["bias"]).len(), 26);
     assert_eq!(v["joint_names"][3], "r_knee_pitch");

@@ -209,7 +209,7 @@ fn parse_state(model: &Model, text: &str) -> Result<(DVector<f64>, DVector<f64>)
             "base_quaternion" => {
                 let [x, y, z, w] = numbers::<4>(key, val)?;
                 let quat = Quaternion::new(w, x, y, z);
-                if !(quat.norm() > 1e-9) {
+                if quat.norm().is_nan() || quat.norm() <= 1e-9 {
                     return Err("\"base_quaternion\" must not be zero".into());
                 }
                 let u = UnitQuaternion::from_quaternion(quat);
