@@ -53,6 +53,12 @@ mod status;
 
 #[cfg(feature = "alloc")]
 mod dynamic;
+#[cfg(any(feature = "nalgebra", feature = "faer"))]
+mod interop;
+#[cfg(feature = "cli")]
+pub mod json;
+#[cfg(feature = "alloc")]
+mod owned;
 
 pub use fixed::{FixedProblem, FixedSolver};
 pub use problem::{Problem, INFINITY_BOUND, SYMMETRY_TOLERANCE};
@@ -63,3 +69,5 @@ pub use status::{
 
 #[cfg(feature = "alloc")]
 pub use dynamic::DynSolver;
+#[cfg(feature = "alloc")]
+pub use owned::DenseProblem;
