@@ -15,16 +15,13 @@ fn bench(c: &mut Criterion) {
     let qd = DVector::from_fn(model.nv(), |i, _| 0.3 * ((i as f64) * 0.7).sin());
     let q = integrate(&model, &initial_posture(&model).unwrap(), &(&qd * 0.1));
     let qdd = DVector::from_fn(model.nv(), |i, _| ((i as f64) * 1.3).cos());
-    c.bench_function(
-        "compute_all (FK, A_B, C_B, G_B, 2 soles J + Jdot qd, 2 hands)",
-        |b| {
-            b.iter(|| {
-                compute_all(&model, &mut data, black_box(&q), black_box(&qd));
-                black_box(data.a_b()[(0, 0)])
-            })
-        },
-    );
-    c.bench_function("crba (whole M)", |b| {
+    c.bench_function("compute_all", |b| {
+        b.iter(|| {
+            compute_all(&model, &mut data, black_box(&q), black_box(&qd));
+            black_box(data.a_b()[(0, 0)])
+        })
+    });
+    c.bench_function("crba", |b| {
         b.iter(|| black_box(crba(&model, &mut data, black_box(&q))[(0, 0)]))
     });
     c.bench_function("rnea", |b| {

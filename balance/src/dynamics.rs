@@ -171,7 +171,7 @@ impl Data {
     pub fn body_velocity(&self, b: usize) -> Motion {
         self.omi[b].act_inv_motion(&self.ov[b])
     }
-    /// Total mass [kg].
+    /// Total mass (kg).
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }
@@ -438,10 +438,11 @@ pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVecto
         let body = model.frame(id).body();
         let p = data.omf[id.0].translation;
         let jac = &mut data.hands_j[k];
-        for c in 0..6 {
-            let e = unit_motion(c);
-            let m = base.act_motion(&e);
-            jac.set_column(c, &(m.linear + m.angular.cross(&p)));
+        let rel = p - base.translation;
+        for c in 0..3 {
+            let r = base.rotation.column(c).into_owned();
+            jac.set_column(c, &r);
+            jac.set_column(c + 3, &r.cross(&rel));
         }
         let mut b = body;
         while b != 0 {
@@ -456,24 +457,18 @@ pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVecto
     }
 }
 
-#[inline]
-fn unit_motion(k: usize) -> Motion {
-    let mut m = Motion::zero();
-    if k < 3 {
-        m.linear[k] = 1.0;
-    } else {
-        m.angular[k - 3] = 1.0;
-    }
-    m
-}
-
 /// Writes columns 0..6 of `A_B`: the whole robot's composite inertia (given in world) as a
 /// 6x6 matrix in the base frame.
 fn base_block(base: &Se3, total: &Inertia, a_b: &mut Matrix6xX<f64>) {
-    for k in 0..6 {
-        let m = base.act_motion(&unit_motion(k));
-        let col = base.act_inv_force(&total.mul_motion(&m)).to_vector();
-        a_b.set_column(k, &col);
+    let ib = total.transformed(&base.inverse());
+    let hx = crate::spatial::skew(&ib.first_moment);
+    for c in 0..3 {
+        for r in 0..3 {
+            a_b[(r, c)] = if r == c { ib.mass } else { 0.0 };
+            a_b[(r, c + 3)] = -hx[(r, c)];
+            a_b[(r + 3, c)] = hx[(r, c)];
+            a_b[(r + 3, c + 3)] = ib.rotational[(r, c)];
+        }
     }
 }
 
@@ -488,9 +483,13 @@ fn local_jacobian_support(
     jac: &mut Matrix6xX<f64>,
 ) {
     let fm0 = omf.inv_compose(base);
-    for c in 0..6 {
-        let m = fm0.act_motion(&unit_motion(c));
-        jac.set_column(c, &m.to_vector());
+    for c in 0..3 {
+        let r = fm0.rotation.column(c).into_owned();
+        let l = fm0.translation.cross(&r);
+        jac.fixed_view_mut::<3, 1>(0, c).copy_from(&r);
+        jac.fixed_view_mut::<3, 1>(3, c).fill(0.0);
+        jac.fixed_view_mut::<3, 1>(0, c + 3).copy_from(&l);
+        jac.fixed_view_mut::<3, 1>(3, c + 3).copy_from(&r);
     }
     let mut b = body;
     while b != 0 {
@@ -669,9 +668,9 @@ pub fn integrate_into(model: &Model, q: &DVector<f64>, dq: &DVector<f64>, out: &
     }
 }
 
-/// Knee bend of [`initial_posture`] [rad].
+/// Knee bend of [`initial_posture`] (rad).
 pub const INITIAL_KNEE_BEND: f64 = 0.6;
-/// Elbow bend of [`initial_posture`] [rad] (the arms are not straight, which would make the
+/// Elbow bend of [`initial_posture`] (rad) (the arms are not straight, which would make the
 /// hand Jacobians singular).
 pub const INITIAL_ELBOW_BEND: f64 = 0.5;
 

@@ -44,7 +44,7 @@ use std::path::Path;
 /// The shipped humanoid's URDF text.
 pub const HUMANOID_URDF: &str = include_str!("../models/humanoid.urdf");
 
-/// Standard gravity [m/s^2]; the model's gravity is `(0, 0, -STANDARD_GRAVITY)` in world axes.
+/// Standard gravity (m/s^2); the model's gravity is `(0, 0, -STANDARD_GRAVITY)` in world axes.
 pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Why a URDF could not be turned into a [`Model`], or a name could not be found in it.
@@ -281,9 +281,9 @@ impl Frame {
 /// The rectangular sole of a foot, centred on the sole frame, edges along its x and y axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SoleGeometry {
-    /// Half length along the sole frame's x axis (forward) [m].
+    /// Half length along the sole frame's x axis (forward) (m).
     pub half_length: f64,
-    /// Half width along the sole frame's y axis [m].
+    /// Half width along the sole frame's y axis (m).
     pub half_width: f64,
 }
 
@@ -841,7 +841,7 @@ impl Model {
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
-    /// Total mass [kg].
+    /// Total mass (kg).
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }

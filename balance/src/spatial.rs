@@ -297,11 +297,11 @@ impl AddAssign for Force {
 /// and rotational inertia `I_o` about the origin (not about the centre of mass).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Inertia {
-    /// Mass [kg].
+    /// Mass (kg).
     pub mass: f64,
-    /// First moment of mass `m c` [kg m].
+    /// First moment of mass `m c` (kg m).
     pub first_moment: Vector3<f64>,
-    /// Rotational inertia about the frame origin [kg m^2].
+    /// Rotational inertia about the frame origin (kg m^2).
     pub rotational: Matrix3<f64>,
 }
 
@@ -390,7 +390,7 @@ impl Inertia {
 /// centre of mass: the cheapest form to move to another frame ([`CentralInertia::placed`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CentralInertia {
-    /// Mass [kg].
+    /// Mass (kg).
     pub mass: f64,
     /// Centre of mass.
     pub com: Vector3<f64>,
