@@ -6,6 +6,11 @@
 //!   ([`forward_kinematics`], [`compute_all`], [`crba`], [`rnea`], [`frame_jacobian`]),
 //!   configuration [`integrate`] and the [`initial_posture`].
 //! - [`spatial`]: 6-D spatial algebra in Pinocchio's conventions.
+//! - [`contact`]: friction pyramid and contact-wrench-cone rows on the sole wrenches.
+//! - [`reference`]: the DCM stabilizer and the task references of the CoM-shift experiment.
+//! - [`controllers`]: the five controllers of Table 3 on qp-dual's fixed-size solver.
+//! - [`experiment`]: the CoM-shift run, timing and task metrics.
+//! - [`report`]: the Table 3 printout, JSON, CSV, SVG plots and QP dumps.
 //!
 //! All conventions are Pinocchio's (see [`dynamics`] for the full list): `qd` starts with the
 //! base twist in the base frame, linear first; sole Jacobians are LOCAL; hand Jacobians are
@@ -22,10 +27,16 @@
 //! assert!((data.total_mass() - 6.0).abs() < 1e-12);
 //! ```
 //!
-//! The rigid-body code here does not depend on the solver crate.
+//! The rigid-body code ([`model`], [`dynamics`], [`spatial`]) does not depend on the solver
+//! crate; the controllers do.
 
+pub mod contact;
+pub mod controllers;
 pub mod dynamics;
+pub mod experiment;
 pub mod model;
+pub mod reference;
+pub mod report;
 pub mod spatial;
 
 pub use dynamics::{
