@@ -53,14 +53,7 @@ pub fn cwc_rows(mu: f64, sole: &SoleGeometry) -> [WrenchRow; 16] {
     let mut k = 8;
     for s1 in [1.0, -1.0] {
         for s2 in [1.0, -1.0] {
-            rows[k] = [
-                s1 * y,
-                s2 * x,
-                -mu * (x + y),
-                -s1 * mu,
-                -s2 * mu,
-                -1.0,
-            ];
+            rows[k] = [s1 * y, s2 * x, -mu * (x + y), -s1 * mu, -s2 * mu, -1.0];
             rows[k + 1] = [s1 * y, s2 * x, -mu * (x + y), s1 * mu, s2 * mu, 1.0];
             k += 2;
         }
@@ -191,12 +184,10 @@ mod tests {
         let (mu, x, y) = (0.5, sole.half_length, sole.half_width);
         let rows = cwc_rows(mu, &sole);
         let f = [1.5, -0.7, 25.0, 0.3, 0.2, 0.0];
-        let tau_min = -mu * (x + y) * f[2]
-            + (y * f[0] - mu * f[3]).abs()
-            + (x * f[1] - mu * f[4]).abs();
-        let tau_max = mu * (x + y) * f[2]
-            - (y * f[0] + mu * f[3]).abs()
-            - (x * f[1] + mu * f[4]).abs();
+        let tau_min =
+            -mu * (x + y) * f[2] + (y * f[0] - mu * f[3]).abs() + (x * f[1] - mu * f[4]).abs();
+        let tau_max =
+            mu * (x + y) * f[2] - (y * f[0] + mu * f[3]).abs() - (x * f[1] + mu * f[4]).abs();
         for (mz, ok) in [
             (tau_min - 1e-6, false),
             (tau_min + 1e-6, true),

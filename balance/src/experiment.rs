@@ -12,10 +12,13 @@
 //!
 //! A step allocates nothing (see the allocation test).
 
+// Index loops mirror the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use crate::contact::{cop, ContactModel};
 use crate::controllers::{
-    ControlError, FoPinv, FoQp, Inputs, MoPinv, MoPinvGains, MoQp, NonSequential, Targets,
-    Weights, NF, NV,
+    ControlError, FoPinv, FoQp, Inputs, MoPinv, MoPinvGains, MoQp, NonSequential, Targets, Weights,
+    NF, NV,
 };
 use crate::dynamics::{compute_all, initial_posture, integrate_into, Data};
 use crate::model::{Model, ModelError};
@@ -92,6 +95,8 @@ pub struct Config {
     pub gains: Gains,
     pub motion: ComShift,
     pub pinv: MoPinvGains,
+    /// Elbow bend of the initial posture [rad] (see [`experiment_posture`]).
+    pub elbow_bend: f64,
     /// Control period [s].
     pub dt: f64,
     /// Simulated time [s].
@@ -107,6 +112,7 @@ impl Config {
             gains: Gains::default(),
             motion: ComShift::default(),
             pinv: MoPinvGains::default(),
+            elbow_bend: EXPERIMENT_ELBOW_BEND,
             dt: 0.01,
             duration: 3.0,
         }
@@ -124,6 +130,59 @@ impl Config {
     pub fn steps(&self) -> usize {
         (self.duration / self.dt).round() as usize
     }
+}
+
+/// Elbow bend of the experiment's initial posture [rad].
+///
+/// The hands hold their initial world positions while the CoM (and with it the shoulders)
+/// moves 35 mm sideways. With the model's default posture (elbows bent 0.5 rad) the hands are
+/// at 97 % of the arms' reach and the shift takes them out of reach: the QP rows, whose hand
+/// rows are hard, drive the elbows through the straight-arm singularity. At 1.2 rad the
+/// shifted shoulder-hand distance stays at about 90 % of the reach.
+pub const EXPERIMENT_ELBOW_BEND: f64 = 1.2;
+
+/// [`initial_posture`] with the elbows bent by `elbow_bend` instead, the hip and ankle pitch
+/// corrected (soles flat, upright base) so that the CoM is again above the midpoint of the sole
+/// centres, and the base placed so that the soles lie on z = 0 with their midpoint at the
+/// origin.
+pub fn experiment_posture(model: &Model, elbow_bend: f64) -> Result<DVector<f64>, ModelError> {
+    let mut q = initial_posture(model)?;
+    let idx = |n: &str| model.joint_index(n);
+    let elbows = [idx("r_elbow_pitch").ok(), idx("l_elbow_pitch").ok()];
+    let hips = [idx("r_hip_pitch")?, idx("l_hip_pitch")?];
+    let ankles = [idx("r_ankle_pitch")?, idx("l_ankle_pitch")?];
+    for e in elbows.into_iter().flatten() {
+        q[7 + e] = -elbow_bend;
+    }
+    let mut data = Data::new(model);
+    let qd = DVector::zeros(model.nv());
+    // Offset of the CoM from the soles' midpoint (x) for a hip-pitch change d; the ankles
+    // compensate so that the soles stay flat.
+    let mut offset = |q: &mut DVector<f64>, d: f64| -> (f64, Vector3<f64>) {
+        for k in 0..2 {
+            q[7 + hips[k]] += d;
+            q[7 + ankles[k]] -= d;
+        }
+        compute_all(model, &mut data, q, &qd);
+        let mid = (data.sole_placement(0).translation + data.sole_placement(1).translation) * 0.5;
+        (data.com().x - mid.x, mid)
+    };
+    let (mut f0, _) = offset(&mut q, 0.0);
+    let mut step = 0.01;
+    for _ in 0..30 {
+        let (f1, _) = offset(&mut q, step);
+        if f1.abs() < 1e-13 || (f1 - f0).abs() < 1e-300 {
+            break;
+        }
+        let next = -f1 * step / (f1 - f0);
+        f0 = f1;
+        step = next;
+    }
+    let (_, mid) = offset(&mut q, 0.0);
+    q[0] -= mid.x;
+    q[1] -= mid.y;
+    q[2] -= mid.z;
+    Ok(q)
 }
 
 /// Time of one step's parts [ns].
@@ -186,7 +245,7 @@ pub struct Simulation {
 impl Simulation {
     /// The robot at [`initial_posture`], at rest, `t = 0`.
     pub fn new(model: &Model, config: Config) -> Result<Box<Simulation>, ModelError> {
-        let q = initial_posture(model)?;
+        let q = experiment_posture(model, config.elbow_bend)?;
         let qd = DVector::zeros(model.nv());
         let mut data = Data::new(model);
         compute_all(model, &mut data, &q, &qd);
@@ -281,7 +340,12 @@ impl Simulation {
         Ok(record)
     }
 
-    fn observe(&self, timing: StepTiming, fo_iterations: usize, mo_iterations: usize) -> StepRecord {
+    fn observe(
+        &self,
+        timing: StepTiming,
+        fo_iterations: usize,
+        mo_iterations: usize,
+    ) -> StepRecord {
         let inp = &self.inputs;
         let pf = inp.p_c * self.wrench;
         let wrench_residual = (pf - self.targets.wrench).amax();
@@ -399,7 +463,13 @@ pub struct RunError {
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "row {} at t = {:.2} s: {}", self.row.number(), self.t, self.error)
+        write!(
+            f,
+            "row {} at t = {:.2} s: {}",
+            self.row.number(),
+            self.t,
+            self.error
+        )
     }
 }
 
@@ -453,22 +523,35 @@ pub fn run_row_with(
     for r in &records {
         let m = &mut metrics;
         if r.t >= 2.5 - 1e-9 {
-            m.com_error_max_after_2_5s_m = m.com_error_max_after_2_5s_m.max((r.com - com_target).norm());
+            m.com_error_max_after_2_5s_m = m
+                .com_error_max_after_2_5s_m
+                .max((r.com - com_target).norm());
         }
         m.foot_drift_max_m = m.foot_drift_max_m.max(r.foot_drift);
         m.foot_rotation_drift_max_rad = m.foot_rotation_drift_max_rad.max(r.foot_rotation_drift);
         m.friction_violation_max_n = m.friction_violation_max_n.max(r.friction_violation);
         m.wrench_residual_max = m.wrench_residual_max.max(r.wrench_residual);
         m.momentum_residual_max = m.momentum_residual_max.max(r.momentum_residual);
-        m.qp_iterations_max = m.qp_iterations_max.max(r.fo_iterations).max(r.mo_iterations);
+        m.qp_iterations_max = m
+            .qp_iterations_max
+            .max(r.fo_iterations)
+            .max(r.mo_iterations);
     }
     metrics.com_error_max_after_2_5s_m = metrics
         .com_error_max_after_2_5s_m
         .max(metrics.com_error_final_m);
     let nonseq = row == Row::NonSequential;
     let timing = RowTiming {
-        fo: if nonseq { Stats::default() } else { Stats::of_ns(&mut fo) },
-        mo: if nonseq { Stats::default() } else { Stats::of_ns(&mut mo) },
+        fo: if nonseq {
+            Stats::default()
+        } else {
+            Stats::of_ns(&mut fo)
+        },
+        mo: if nonseq {
+            Stats::default()
+        } else {
+            Stats::of_ns(&mut mo)
+        },
         all: Stats::of_ns(&mut all),
         dynamics: Stats::of_ns(&mut dynamics),
     };
@@ -485,6 +568,11 @@ pub fn run_row_with(
 }
 
 /// [`run_row_with`] without a per-step hook.
-pub fn run_row(model: &Model, config: &Config, row: Row, runs: usize) -> Result<RowResult, RunError> {
+pub fn run_row(
+    model: &Model,
+    config: &Config,
+    row: Row,
+    runs: usize,
+) -> Result<RowResult, RunError> {
     run_row_with(model, config, row, runs, &mut |_, _| {})
 }

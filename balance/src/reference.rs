@@ -23,6 +23,9 @@
 //! - Load share: the desired CMP projected on the segment between the sole centres; the
 //!   share of the left foot is the projection's parameter from right (0) to left (1).
 
+// Index loops mirror the formulas.
+#![allow(clippy::needless_range_loop)]
+
 use crate::controllers::{Inputs, Targets, NJ};
 use crate::dynamics::Data;
 use crate::spatial::{log3, Force, Se3};
@@ -128,7 +131,8 @@ impl Reference {
     /// posture `inputs` were filled from).
     pub fn new(data: &Data, inputs: &Inputs, gains: Gains, motion: ComShift, g: f64) -> Self {
         let c0 = data.com();
-        let ground = 0.5 * (data.sole_placement(0).translation.z + data.sole_placement(1).translation.z);
+        let ground =
+            0.5 * (data.sole_placement(0).translation.z + data.sole_placement(1).translation.z);
         let zc = c0.z - ground;
         Reference {
             gains,
@@ -150,11 +154,7 @@ impl Reference {
         let d = self.motion.duration;
         let (s, sd, sdd) = quintic(t / d);
         let sh = self.motion.shift;
-        (
-            self.c0 + sh * s,
-            sh * (sd / d),
-            sh * (sdd / (d * d)),
-        )
+        (self.c0 + sh * s, sh * (sd / d), sh * (sdd / (d * d)))
     }
 
     /// The final CoM target.

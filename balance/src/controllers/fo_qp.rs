@@ -52,7 +52,7 @@ impl<const MI: usize> FoQp<MI> {
     /// Writes the problem for this step into the preallocated arrays.
     pub fn formulate(&mut self, inputs: &Inputs, targets: &Targets) {
         write_torque_term(&mut self.qp.p, 0, inputs, &self.weights);
-        add_cop_term(&mut self.qp.p, 0, &self.weights);
+        add_cop_term(&mut self.qp.p, 0, &self.weights, targets);
         write_block(&mut self.qp.a, 0, 0, &inputs.p_c);
         for i in 0..6 {
             self.qp.b[i] = targets.wrench[i];

@@ -41,7 +41,14 @@ impl MoQp {
     /// Writes the problem for this step, for the wrenches `wrench` (sole frames).
     pub fn formulate(&mut self, inputs: &Inputs, targets: &Targets, wrench: &SVector<f64, NF>) {
         let rhs: Vector6<f64> = inputs.c_b + inputs.g_b - inputs.p_c * wrench;
-        write_motion_cost(&mut self.qp.p, &mut self.qp.q, 0, inputs, &rhs, &self.weights);
+        write_motion_cost(
+            &mut self.qp.p,
+            &mut self.qp.q,
+            0,
+            inputs,
+            &rhs,
+            &self.weights,
+        );
         write_motion_rows(&mut self.qp.a, &mut self.qp.b, 0, 0, inputs, targets);
     }
 

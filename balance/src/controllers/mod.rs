@@ -19,9 +19,12 @@
 //!
 //! - `c_c = 1/2 F^T J_c W_c J_c^T F` with `W_c = w_c I_20` on the joint torques `J_c^T F`
 //!   caused by the wrenches (`J_c` = the joint columns of the sole Jacobians).
-//! - `c_CoP = 1/2 sum_k |r_k|^2 w_p`, `r_k = [m_y + p_x^des f_z, m_x - p_y^des f_z] / f_nom`:
-//!   the CoP residual times the normal force, scaled by a nominal normal force `f_nom`
-//!   (half the robot's weight), so that it reads in metres; `p^des` = the sole centre.
+//! - `c_CoP = 1/2 sum_k |e_k|^2 w_p`, `e_k = [m_y + p_x^des f_z, m_x - p_y^des f_z] / f_nom,k`:
+//!   the paper's `e_P = P_P m - r_P^des` with the moment-to-CoP map `P_P` linearized at a
+//!   nominal normal force `f_nom,k`, so that it reads in metres; `p^des` = the sole centre.
+//!   `f_nom,k = max(alpha_k, alpha_min) m g` is foot `k`'s expected load from the CMP load
+//!   share ([`Targets::load_share`]): a half-weight nominal for both feet would let the nearly
+//!   unloaded foot's CoP leave its sole (the CoP is its moment over *its own* normal force).
 //! - `1/2 |A_B qdd + C_B + G_B - P_c F|^2` with `W_SD = w_sd I_6`.
 //! - `1/2 thd_dd^T W_theta thd_dd` with `W_theta = w_theta I_20`.
 //! - qp-dual needs `P` positive definite. In FO-QP `P = J_c W_c J_c^T + CoP term` is positive
@@ -32,6 +35,9 @@
 //!
 //! [`Weights::default`] uses `W_theta = 1e-4 I` (the paper's `I` makes MO-QP stop ~10 mm short
 //! of the CoM target on a 6 kg robot, balance.md sec. 4); [`Weights::paper`] is as printed.
+
+// Index loops mirror the formulas.
+#![allow(clippy::needless_range_loop)]
 
 mod fo_pinv;
 mod fo_qp;
@@ -138,7 +144,6 @@ impl Inputs {
         self.qd.copy_from(qd);
         self.theta.copy_from(&q.rows(7, NJ));
     }
-
 }
 
 /// What the controllers are asked for at one step (filled by [`crate::reference`]).
@@ -179,8 +184,11 @@ pub struct Weights {
     pub w_c: f64,
     /// `W_P = w_p I_2` per foot on the scaled CoP residual.
     pub w_p: f64,
-    /// The nominal normal force `f_nom` that scales the CoP residual [N].
+    /// The robot's weight `m g` [N]: the nominal normal forces of the CoP residual are
+    /// `max(alpha_k, cop_min_share)` of it.
     pub cop_force_scale: f64,
+    /// Smallest load share used for a foot's nominal normal force.
+    pub cop_min_share: f64,
     /// `W_SD = w_sd I_6`.
     pub w_sd: f64,
     /// `W_theta = w_theta I_20`.
@@ -190,13 +198,13 @@ pub struct Weights {
 }
 
 impl Weights {
-    /// The defaults: the paper's, except `W_theta = 1e-4 I`. `f_nom` is half the weight of a
-    /// `mass` kg robot.
+    /// The defaults for a `mass` kg robot: the paper's, except `W_theta = 1e-4 I`.
     pub fn default_for_mass(mass: f64) -> Self {
         Weights {
             w_c: 4.0e-4,
             w_p: 1.0,
-            cop_force_scale: 0.5 * mass * crate::model::STANDARD_GRAVITY,
+            cop_force_scale: mass * crate::model::STANDARD_GRAVITY,
+            cop_min_share: 0.1,
             w_sd: 1.0,
             w_theta: 1.0e-4,
             regularization: 1e-9,
@@ -258,9 +266,15 @@ pub(crate) fn write_block<const R: usize, const C: usize, const N: usize>(
 
 /// Adds the CoP term and the regularization of both feet to the wrench block of `P` at
 /// offset `o` (the CoP residual rows of the module docs with `p^des` = the sole centre).
-pub(crate) fn add_cop_term<const N: usize>(p: &mut [[f64; N]; N], o: usize, w: &Weights) {
-    let s = w.w_p / (w.cop_force_scale * w.cop_force_scale);
+pub(crate) fn add_cop_term<const N: usize>(
+    p: &mut [[f64; N]; N],
+    o: usize,
+    w: &Weights,
+    targets: &Targets,
+) {
     for k in 0..2 {
+        let f_nom = targets.load_share[k].max(w.cop_min_share) * w.cop_force_scale;
+        let s = w.w_p / (f_nom * f_nom);
         // r = [m_y + px f_z, m_x - py f_z] with px = py = 0: diagonal on m_x, m_y.
         p[o + 6 * k + 3][o + 6 * k + 3] += s;
         p[o + 6 * k + 4][o + 6 * k + 4] += s;

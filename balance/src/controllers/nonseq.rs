@@ -59,7 +59,7 @@ impl<const MI: usize> NonSequential<MI> {
     pub fn formulate(&mut self, inputs: &Inputs, targets: &Targets) {
         let w = &self.weights;
         write_torque_term(&mut self.qp.p, 0, inputs, w);
-        add_cop_term(&mut self.qp.p, 0, w);
+        add_cop_term(&mut self.qp.p, 0, w, targets);
         let rhs: Vector6<f64> = inputs.c_b - targets.momentum_rate;
         write_motion_cost(&mut self.qp.p, &mut self.qp.q, NF, inputs, &rhs, w);
         // SD rows: P_c F - A_B qdd = C_B + G_B.

@@ -1,0 +1,270 @@
+//! The CoM-shift experiment, short: every row once over the whole 3 s motion with the
+//! default weights (no repeated timing runs), checking that each controller balances the
+//! robot and that every QP answer satisfies KKT (checked here, independently of qp-dual's own
+//! verification).
+
+#![allow(clippy::needless_range_loop)]
+
+use balance::controllers::QpController;
+use balance::experiment::{run_row_with, Config, Row, RowResult, Simulation, StepRecord};
+use balance::Model;
+use qp_dual::{Problem, Solution};
+
+/// `|x|_inf` tolerance scaled by the size of the terms.
+fn close(residual: f64, scale: f64, rel: f64) -> bool {
+    residual.abs() <= rel * scale.max(1.0)
+}
+
+/// An independent KKT check of a QP answer (qp-json.md's sign convention):
+/// stationarity `P x + q + A'y_eq + C'y_ineq + y_bounds = 0`, primal feasibility, the signs of
+/// the multipliers and complementarity. Returns a description of the first failure.
+fn kkt(pb: &Problem, s: &Solution) -> Result<(), String> {
+    let n = pb.n;
+    let me = pb.b.len();
+    let mi = pb.l.len();
+    let x = s.x;
+    let rel = 1e-7;
+    // Stationarity.
+    for i in 0..n {
+        let mut r = pb.q[i];
+        let mut scale = pb.q[i].abs();
+        for j in 0..n {
+            let t = pb.p[i * n + j] * x[j];
+            r += t;
+            scale += t.abs();
+        }
+        for k in 0..me {
+            let t = pb.a[k * n + i] * s.y_eq[k];
+            r += t;
+            scale += t.abs();
+        }
+        for k in 0..mi {
+            let t = pb.c[k * n + i] * s.y_ineq[k];
+            r += t;
+            scale += t.abs();
+        }
+        if !pb.lb.is_empty() {
+            r += s.y_bounds[i];
+            scale += s.y_bounds[i].abs();
+        }
+        if !close(r, scale, rel) {
+            return Err(format!("stationarity row {i}: {r:e} (scale {scale:e})"));
+        }
+    }
+    let row = |m: &[f64], k: usize| -> (f64, f64) {
+        let mut v = 0.0;
+        let mut sc = 0.0;
+        for j in 0..n {
+            v += m[k * n + j] * x[j];
+            sc += (m[k * n + j] * x[j]).abs();
+        }
+        (v, sc)
+    };
+    // Equalities.
+    for k in 0..me {
+        let (v, sc) = row(pb.a, k);
+        if !close(v - pb.b[k], sc + pb.b[k].abs(), rel) {
+            return Err(format!("equality {k}: A x - b = {:e}", v - pb.b[k]));
+        }
+    }
+    // Inequalities, signs, complementarity.
+    let side = |v: f64, sc: f64, lo: f64, hi: f64, y: f64, what: &str| -> Result<(), String> {
+        let tol = rel * (sc + lo.abs().min(1e6) + hi.abs().min(1e6)).max(1.0);
+        if v < lo - tol || v > hi + tol {
+            return Err(format!("{what}: {v} outside [{lo}, {hi}]"));
+        }
+        let ytol = 1e-9 * (1.0 + y.abs());
+        if y > ytol && (v - hi).abs() > tol {
+            return Err(format!(
+                "{what}: y = {y} > 0 but the upper side is inactive"
+            ));
+        }
+        if y < -ytol && (v - lo).abs() > tol {
+            return Err(format!(
+                "{what}: y = {y} < 0 but the lower side is inactive"
+            ));
+        }
+        Ok(())
+    };
+    for k in 0..mi {
+        let (v, sc) = row(pb.c, k);
+        side(
+            v,
+            sc,
+            pb.l[k],
+            pb.u[k],
+            s.y_ineq[k],
+            &format!("inequality {k}"),
+        )?;
+    }
+    if !pb.lb.is_empty() {
+        for j in 0..n {
+            side(
+                x[j],
+                0.0,
+                pb.lb[j],
+                pb.ub[j],
+                s.y_bounds[j],
+                &format!("bound {j}"),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn check_qp(name: &str, t: f64, c: &dyn QpController) {
+    if let Err(e) = kkt(&c.problem(), &c.solution()) {
+        panic!("{name} at t = {t:.2}: KKT fails: {e}");
+    }
+}
+
+fn run(row: Row) -> RowResult {
+    let model = Model::humanoid();
+    let config = Config::default_for(&model);
+    let mut checked = 0usize;
+    let result = run_row_with(
+        &model,
+        &config,
+        row,
+        1,
+        &mut |sim: &Simulation, rec: &StepRecord| {
+            match row {
+                Row::QpPinv => check_qp("FO-QP", rec.t, &sim.fo_qp),
+                Row::PinvQp => check_qp("MO-QP", rec.t, &sim.mo_qp),
+                Row::QpQp => {
+                    check_qp("FO-QP", rec.t, &sim.fo_qp);
+                    check_qp("MO-QP", rec.t, &sim.mo_qp);
+                }
+                Row::NonSequential => check_qp("non-sequential QP", rec.t, &sim.nonseq),
+                Row::PinvPinv => {}
+            }
+            checked += 1;
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(checked, config.steps());
+    let weight = model.total_mass() * 9.81;
+    let m = &result.metrics;
+    let n = row.number();
+    assert!(
+        m.com_error_final_m < 1e-3,
+        "row {n}: CoM ends {} m off",
+        m.com_error_final_m
+    );
+    assert!(
+        m.foot_drift_max_m < 1e-4,
+        "row {n}: feet drift {} m",
+        m.foot_drift_max_m
+    );
+    assert!(
+        m.foot_rotation_drift_max_rad < 1e-3,
+        "row {n}: feet rotate {} rad",
+        m.foot_rotation_drift_max_rad
+    );
+    if n <= 4 {
+        assert!(
+            m.wrench_residual_max < 1e-6 * weight,
+            "row {n}: wrench residual {}",
+            m.wrench_residual_max
+        );
+    }
+    if matches!(n, 1 | 2 | 5) {
+        assert!(
+            m.momentum_residual_max < 1e-6 * weight,
+            "row {n}: momentum residual {}",
+            m.momentum_residual_max
+        );
+    }
+    if row.wrench_qp() {
+        assert!(
+            m.friction_violation_max_n < 1e-6,
+            "row {n}: friction violated by {} N",
+            m.friction_violation_max_n
+        );
+    }
+    // The CoM really moved: the load went to the left foot.
+    let last = result.records.last().unwrap();
+    assert!(
+        last.wrench[2] < 0.5 * last.wrench[8],
+        "row {n}: load did not move to the left foot"
+    );
+    // Rows with a wrench QP keep each CoP inside its sole (the CoP cost with the per-foot
+    // nominal normal force does that without the cone rows).
+    if row.wrench_qp() {
+        let sole = model.sole_geometry();
+        for r in &result.records {
+            for c in r.cop {
+                assert!(
+                    c[0].abs() <= sole.half_length && c[1].abs() <= sole.half_width,
+                    "row {n} at t = {:.2}: CoP {c:?} outside the sole",
+                    r.t
+                );
+            }
+        }
+    }
+    result
+}
+
+#[test]
+fn row1_pinv_pinv() {
+    run(Row::PinvPinv);
+}
+
+#[test]
+fn row2_qp_pinv() {
+    run(Row::QpPinv);
+}
+
+#[test]
+fn row3_pinv_qp() {
+    run(Row::PinvQp);
+}
+
+#[test]
+fn rows4_and_5_qp_end_in_nearly_the_same_posture() {
+    let r4 = run(Row::QpQp);
+    let r5 = run(Row::NonSequential);
+    let dq = (&r4.final_q - &r5.final_q).amax();
+    assert!(dq < 1e-3, "rows 4 and 5 end {dq} apart in q");
+    assert!((r4.final_com - r5.final_com).norm() < 1e-4);
+}
+
+#[test]
+fn the_paper_weights_run_and_are_reported_as_they_are() {
+    // W_theta = I: the MO-QP rows trade momentum tracking for joint accelerations (balance.md
+    // sec. 4); they still keep the feet and the friction rows.
+    let model = Model::humanoid();
+    let config = Config::paper_for(&model);
+    let r = balance::experiment::run_row(&model, &config, Row::QpQp, 1).unwrap();
+    assert!(r.metrics.foot_drift_max_m < 1e-4);
+    assert!(r.metrics.friction_violation_max_n < 1e-6);
+    assert!(
+        r.metrics.momentum_residual_max > 1e-3,
+        "the soft momentum rows show the trade-off"
+    );
+}
+
+#[test]
+fn the_cone_and_a_minimum_normal_force_are_options() {
+    use balance::contact::ContactModel;
+    use balance::controllers::{FoQp, NonSequential};
+    let model = Model::humanoid();
+    let config = Config::default_for(&model);
+    let mut sim = Simulation::new(&model, config).unwrap();
+    for _ in 0..100 {
+        sim.step(Row::QpQp).unwrap();
+    }
+    let mut contact = ContactModel::new(0.5, model.sole_geometry());
+    contact.min_normal_force = Some(5.0);
+    let mut cone = FoQp::<32>::new(config.weights, &contact);
+    cone.solve(&sim.inputs, &sim.targets).unwrap();
+    check_qp("FO-QP cone", sim.t, &cone);
+    let f = cone.wrench();
+    assert!(f[2] >= 5.0 - 1e-9 && f[8] >= 5.0 - 1e-9);
+    for k in 0..2 {
+        assert!(contact.cone_violation(&f.as_slice()[6 * k..6 * k + 6]) < 1e-9);
+    }
+    let mut ns = NonSequential::<32>::new(config.weights, &contact);
+    ns.solve(&sim.inputs, &sim.targets).unwrap();
+    check_qp("non-sequential cone", sim.t, &ns);
+}
