@@ -17,9 +17,10 @@
 //! 5. multipliers to the output convention, objective, KKT check.
 
 use crate::factor::{
-    back_substitute, cholesky_inverse, drop_column, max_diagonal, rotate_into_first,
+    apply_reflector, back_substitute, cholesky_inverse, drop_column, make_reflector, max_diagonal,
+    rotate_into_first,
 };
-use crate::linalg::{axpy, dot, norm2};
+use crate::linalg::{axpy, dot, norm2, Dim};
 use crate::problem::{has_lower, has_upper, Problem};
 use crate::status::{
     Constraint, Field, InitialActiveSet, InputError, InputErrorKind, Settings, Solution,
@@ -41,6 +42,8 @@ pub(crate) struct State {
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
+    /// Whether `j` holds `J0 Q` (false right after the equality phase; see `ensure_j`).
+    pub j_formed: bool,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -49,7 +52,8 @@ pub(crate) struct State {
 /// of the last answer. The fixed-size (arrays) and runtime-sized (vectors) solvers implement
 /// it; everything else is [`solve_with`].
 pub(crate) trait Storage {
-    fn work(&mut self, n: usize) -> Work<'_>;
+    type Dim: Dim;
+    fn work(&mut self, n: usize) -> Work<'_, Self::Dim>;
     fn solution(&self) -> Solution<'_>;
 }
 
@@ -70,9 +74,10 @@ pub(crate) fn solve_with<'s, S: Storage>(
 
 /// The solver's scratch, borrowed from a front-end's storage. Every slice is at least as long
 /// as the problem needs; the algorithm uses prefixes laid out with the problem's `n`.
-pub(crate) struct Work<'w> {
-    /// Number of variables of the problem being solved (the layout stride of `J` and `R`).
-    pub n: usize,
+pub(crate) struct Work<'w, D: Dim> {
+    /// Number of variables of the problem being solved (the layout stride of `J` and `R`):
+    /// a compile-time constant for the fixed-size solver, so its loops have fixed trip counts.
+    pub dim: D,
     /// `L^-1` row-major (= `J = L^-T` column-major at the start of a solve).
     pub j0: &'w mut [f64],
     /// Current `J`, column-major.
@@ -101,6 +106,8 @@ pub(crate) struct Work<'w> {
     /// `q - rho x_k` and `x_k` for the proximal outer loop.
     pub q_shift: &'w mut [f64],
     pub x_prev: &'w mut [f64],
+    /// Householder coefficients of the equality phase.
+    pub tau: &'w mut [f64],
     pub state: &'w mut State,
 }
 
@@ -114,7 +121,24 @@ struct Step {
     block: Option<usize>,
 }
 
-impl Work<'_> {
+impl<D: Dim> Work<'_, D> {
+    #[inline(always)]
+    fn n(&self) -> usize {
+        self.dim.get()
+    }
+
+    #[inline(always)]
+    fn a_row<'p>(&self, prob: &Problem<'p>, i: usize) -> &'p [f64] {
+        let n = self.n();
+        &prob.a[i * n..i * n + n]
+    }
+
+    #[inline(always)]
+    fn c_row<'p>(&self, prob: &Problem<'p>, i: usize) -> &'p [f64] {
+        let n = self.n();
+        &prob.c[i * n..i * n + n]
+    }
+
     /// Solves `prob` (already checked to fit the workspace).
     pub(crate) fn solve(
         &mut self,
@@ -122,7 +146,7 @@ impl Work<'_> {
         settings: &Settings,
         warm: &WarmStart,
     ) -> Result<(), SolveError> {
-        let n = prob.n;
+        let n = self.n();
         let reuse = warm.reuse_factorization && self.state.factored_n == Some(n);
         prob.validate(!reuse)?;
         if let InitialActiveSet::Given(list) = warm.active_set {
@@ -153,23 +177,23 @@ impl Work<'_> {
 
     /// Factors `P` into `j0`; falls back to `P + rho I` (proximal) when `P` is semidefinite.
     fn factor(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
-        let n = prob.n;
+        let n = self.n();
         self.state.factored_n = None;
         let tol = settings.pivot_tolerance;
         let not_convex = |(pivot, value)| SolveError::NotConvex { pivot, value };
-        match cholesky_inverse(n, prob.p, 0.0, self.r, self.j0, tol) {
+        match cholesky_inverse(self.dim, prob.p, 0.0, self.r, self.j0, tol) {
             Ok(()) => self.state.shift = 0.0,
             Err(failed) => {
-                let scale = max_diagonal(n, prob.p);
+                let scale = max_diagonal(self.dim, prob.p);
                 if !(settings.proximal > 0.0 && scale > 0.0) {
                     return Err(not_convex(failed));
                 }
                 // Semidefinite up to rounding, or truly indefinite?
                 let probe = 100.0 * n as f64 * f64::EPSILON * scale;
-                cholesky_inverse(n, prob.p, probe, self.r, self.j0, tol)
+                cholesky_inverse(self.dim, prob.p, probe, self.r, self.j0, tol)
                     .map_err(|_| not_convex(failed))?;
                 let rho = settings.proximal * scale;
-                cholesky_inverse(n, prob.p, rho, self.r, self.j0, tol)
+                cholesky_inverse(self.dim, prob.p, rho, self.r, self.j0, tol)
                     .map_err(|_| not_convex(failed))?;
                 self.state.shift = rho;
             }
@@ -187,12 +211,9 @@ impl Work<'_> {
         n_prev: usize,
         cap: usize,
     ) -> Result<(), SolveError> {
-        // Equalities first: factor updates only, then one solve on the active set.
-        for i in 0..prob.me() {
-            if !self.add_forced(prob, settings, Constraint::Equality(i)) {
-                self.eq_flags[i] |= SKIPPED;
-            }
-        }
+        // Equalities first, as one Householder QR (J formed later, only if needed), then
+        // one solve on the active set.
+        self.add_equalities(prob, settings);
         self.solve_on_active_set(prob);
         self.check_skipped_equalities(prob, settings)?;
 
@@ -233,9 +254,9 @@ impl Work<'_> {
         n_prev: usize,
         cap: usize,
     ) -> Result<(), SolveError> {
-        let n = prob.n;
+        let n = self.n();
         let rho = self.state.shift;
-        let scale = max_diagonal(n, prob.p);
+        let scale = max_diagonal(self.dim, prob.p);
         let qnorm = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // Borrow the two buffers out of `self` so a shifted problem can point at one of them.
         let q_shift = core::mem::take(&mut self.q_shift);
@@ -285,7 +306,7 @@ impl Work<'_> {
     }
 
     fn reset(&mut self, prob: &Problem) {
-        let n = prob.n;
+        let n = self.n();
         self.j[..n * n].copy_from_slice(&self.j0[..n * n]);
         self.eq_flags[..prob.me()].fill(0);
         self.ineq_flags[..prob.mi()].fill(0);
@@ -294,10 +315,10 @@ impl Work<'_> {
         self.y_ineq[..prob.mi()].fill(0.0);
         self.y_bounds[..n].fill(0.0);
         for i in 0..prob.me() {
-            self.eq_norm[i] = norm2(prob.a_row(i));
+            self.eq_norm[i] = norm2(self.a_row(prob, i));
         }
         for i in 0..prob.mi() {
-            self.ineq_norm[i] = norm2(prob.c_row(i));
+            self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
     }
 
@@ -309,8 +330,9 @@ impl Work<'_> {
         settings: &Settings,
         cap: usize,
     ) -> Result<(), SolveError> {
-        let n = prob.n;
+        let n = self.n();
         while let Some(p) = self.most_violated(prob, settings) {
+            self.ensure_j();
             // Multiplier the entering row has gathered so far.
             let mut u_p = 0.0;
             loop {
@@ -322,7 +344,7 @@ impl Work<'_> {
                 let q = self.state.n_active;
                 let dependent = self.step_direction(prob, settings, p);
                 let step = self.step_length();
-                let slack = normal_dot(prob, p, self.x) - rhs(prob, p);
+                let slack = self.normal_dot_x(prob, p) - rhs(prob, p);
                 if dependent {
                     // z = 0: only a dual step is possible.
                     let Some(block) = step.block else {
@@ -343,7 +365,7 @@ impl Work<'_> {
                 self.move_multipliers(t, &mut u_p);
                 self.state.iterations += 1;
                 if full {
-                    self.add_constraint(prob, p, u_p);
+                    self.add_constraint(p, u_p);
                     break;
                 }
                 match step.block {
@@ -370,7 +392,7 @@ impl Work<'_> {
             }
             let (lo, hi) = (prob.l[i], prob.u[i]);
             let norm = self.ineq_norm[i];
-            let cx = dot(prob.c_row(i), x);
+            let cx = dot(self.c_row(prob, i), x);
             let scale = norm * xnorm;
             if has_lower(lo) && lo - cx > tol * (lo.abs() + scale) {
                 let v = scaled(lo - cx, norm);
@@ -387,7 +409,7 @@ impl Work<'_> {
             }
         }
         if prob.has_bounds() {
-            for (j, &xj) in x.iter().enumerate().take(prob.n) {
+            for (j, &xj) in x.iter().enumerate().take(self.n()) {
                 if self.bound_flags[j] & (LOWER | UPPER) != 0 {
                     continue;
                 }
@@ -411,14 +433,14 @@ impl Work<'_> {
     /// `n_p` depends on the active rows: the one notion of "zero" used for both the step
     /// and the add, so a full step is always followed by an add that succeeds.
     fn step_direction(&mut self, prob: &Problem, settings: &Settings, p: Constraint) -> bool {
-        let n = prob.n;
+        let n = self.n();
         let q = self.state.n_active;
         self.compute_d(prob, p);
         let dnorm = norm2(&self.d[..n]);
-        rotate_into_first(self.d, self.j, n, q);
+        rotate_into_first(self.dim, self.d, self.j, q);
         let dependent = q >= n || !(self.d[q].abs() > settings.dependency_tolerance * dnorm);
         self.rv[..q].copy_from_slice(&self.d[..q]);
-        back_substitute(self.r, n, q, self.rv);
+        back_substitute(self.dim, self.r, q, self.rv);
         dependent
     }
 
@@ -454,8 +476,8 @@ impl Work<'_> {
     }
 
     /// Appends `p` to the active set; `d[0..=q]` (from `step_direction`) is its column of R.
-    fn add_constraint(&mut self, prob: &Problem, p: Constraint, u_p: f64) {
-        let n = prob.n;
+    fn add_constraint(&mut self, p: Constraint, u_p: f64) {
+        let n = self.n();
         let q = self.state.n_active;
         self.r[q * n..q * n + q + 1].copy_from_slice(&self.d[..q + 1]);
         self.active[q] = p;
@@ -469,7 +491,7 @@ impl Work<'_> {
         let q = self.state.n_active;
         let c = self.active[k];
         self.set_flag(c, false);
-        drop_column(self.r, self.j, self.n, q, k);
+        drop_column(self.dim, self.r, self.j, q, k);
         for i in k..q - 1 {
             self.active[i] = self.active[i + 1];
             self.u[i] = self.u[i + 1];
@@ -480,11 +502,12 @@ impl Work<'_> {
     /// Adds a row without moving `x` (phase 1: equalities and warm-start rows). Returns
     /// false, changing nothing in the active set, if it depends on the active rows.
     fn add_forced(&mut self, prob: &Problem, settings: &Settings, c: Constraint) -> bool {
+        self.ensure_j();
         let dependent = self.step_direction(prob, settings, c);
         if dependent {
             return false;
         }
-        self.add_constraint(prob, c, 0.0);
+        self.add_constraint(c, 0.0);
         self.state.iterations += 1;
         true
     }
@@ -497,7 +520,7 @@ impl Work<'_> {
             Constraint::BoundLower(j) => prob.has_bounds() && has_lower(prob.lb[j]),
             Constraint::BoundUpper(j) => prob.has_bounds() && has_upper(prob.ub[j]),
         };
-        if !usable || self.flag(c) & (LOWER | UPPER) != 0 || self.state.n_active >= prob.n {
+        if !usable || self.flag(c) & (LOWER | UPPER) != 0 || self.state.n_active >= self.n() {
             return false;
         }
         self.add_forced(prob, settings, c)
@@ -506,13 +529,16 @@ impl Work<'_> {
     /// `x` and `u` for the current active set held as equalities:
     /// `x = J1 R^-T b_A - J2 J2' q`, `u = R^-1 (R^-T b_A + J1' q)`.
     fn solve_on_active_set(&mut self, prob: &Problem) {
-        let n = prob.n;
+        let n = self.n();
         let q = self.state.n_active;
         // w = R^-T b_A (forward substitution with R'), into rv.
         for k in 0..q {
             let col = &self.r[k * n..k * n + k];
             let s = rhs(prob, self.active[k]) - dot(col, &self.rv[..k]);
             self.rv[k] = s / self.r[k * n + k];
+        }
+        if !self.state.j_formed {
+            return self.solve_on_equalities(prob);
         }
         // g = J' q, into d.
         for i in 0..n {
@@ -528,7 +554,99 @@ impl Work<'_> {
         for k in 0..q {
             self.u[k] = self.rv[k] + self.d[k];
         }
-        back_substitute(self.r, n, q, self.u);
+        back_substitute(self.dim, self.r, q, self.u);
+    }
+
+    /// `solve_on_active_set` while `J = J0 Q` is still implicit (only equalities active, `Q`
+    /// the product of the Householder reflectors stored below `R`'s diagonal). Expects
+    /// `rv[0..q] = R^-T b_A`.
+    fn solve_on_equalities(&mut self, prob: &Problem) {
+        let n = self.n();
+        let q = self.state.n_active;
+        // g = Q' J0' q, into d (J0 column c has entries 0..=c only).
+        for c in 0..n {
+            self.d[c] = dot(&self.j0[c * n..c * n + c + 1], &prob.q[..c + 1]);
+        }
+        for k in 0..q {
+            apply_reflector(&self.r[k * n..k * n + n], self.tau[k], k, self.d);
+        }
+        for k in 0..q {
+            self.u[k] = self.rv[k] + self.d[k];
+        }
+        back_substitute(self.dim, self.r, q, self.u);
+        // x = J0 Q (w; -g2).
+        self.d[..q].copy_from_slice(&self.rv[..q]);
+        for v in &mut self.d[q..n] {
+            *v = -*v;
+        }
+        for k in (0..q).rev() {
+            apply_reflector(&self.r[k * n..k * n + n], self.tau[k], k, self.d);
+        }
+        self.x[..n].fill(0.0);
+        for c in 0..n {
+            let coef = self.d[c];
+            if coef != 0.0 {
+                axpy(coef, &self.j0[c * n..c * n + c + 1], &mut self.x[..c + 1]);
+            }
+        }
+    }
+
+    /// Phase 1: the equality rows, as a left-looking Householder QR of `B = J0' A'` — the
+    /// same `R` the one-at-a-time adds would build, at lower cost, and without touching `J`:
+    /// [`Work::form_j`] applies the reflectors to `J` when an inequality first needs it. A row
+    /// whose part outside the span of the rows before it is below `dependency_tolerance` of
+    /// its length is skipped (flagged, checked for consistency afterwards).
+    fn add_equalities(&mut self, prob: &Problem, settings: &Settings) {
+        let n = self.n();
+        let mut q = 0;
+        self.state.j_formed = false;
+        for i in 0..prob.me() {
+            let a = self.a_row(prob, i);
+            let (done, rest) = self.r.split_at_mut(q * n);
+            let col = &mut rest[..n];
+            for c in 0..n {
+                col[c] = dot(&self.j0[c * n..c * n + c + 1], &a[..c + 1]);
+            }
+            let norm = norm2(col);
+            for k in 0..q {
+                apply_reflector(&done[k * n..k * n + n], self.tau[k], k, col);
+            }
+            let tail = if q < n { norm2(&col[q..]) } else { 0.0 };
+            if !(tail > settings.dependency_tolerance * norm) {
+                self.eq_flags[i] |= SKIPPED;
+                continue;
+            }
+            self.tau[q] = make_reflector(&mut col[q..], tail);
+            self.active[q] = Constraint::Equality(i);
+            self.u[q] = 0.0;
+            self.eq_flags[i] |= LOWER | UPPER;
+            self.state.iterations += 1;
+            q += 1;
+        }
+        self.state.n_active = q;
+    }
+
+    /// `J = J0 H_0 H_1 ... H_{q-1}`: makes the equality phase's `J` explicit, so that
+    /// `J' N_A = [R; 0]` holds for the GI steps.
+    fn ensure_j(&mut self) {
+        if self.state.j_formed {
+            return;
+        }
+        let n = self.n();
+        for k in 0..self.state.n_active {
+            let v = &self.r[k * n..k * n + n];
+            let tau = self.tau[k];
+            // w = J[:, k..] v (v[k] = 1 implicitly), then J[:, c] -= tau v_c w.
+            self.d[..n].copy_from_slice(&self.j[k * n..k * n + n]);
+            for c in k + 1..n {
+                axpy(v[c], &self.j[c * n..c * n + n], &mut self.d[..n]);
+            }
+            axpy(-tau, &self.d[..n], &mut self.j[k * n..k * n + n]);
+            for c in k + 1..n {
+                axpy(-tau * v[c], &self.d[..n], &mut self.j[c * n..c * n + n]);
+            }
+        }
+        self.state.j_formed = true;
     }
 
     fn most_negative_multiplier(&self) -> Option<usize> {
@@ -550,15 +668,16 @@ impl Work<'_> {
         prob: &Problem,
         settings: &Settings,
     ) -> Result<(), SolveError> {
-        let xnorm = norm2(&self.x[..prob.n]);
+        let xnorm = norm2(&self.x[..self.n()]);
         for i in 0..prob.me() {
             if self.eq_flags[i] & SKIPPED == 0 {
                 continue;
             }
-            let res = dot(prob.a_row(i), self.x) - prob.b[i];
+            let res = dot(self.a_row(prob, i), self.x) - prob.b[i];
             let tol = settings.primal_tolerance * (prob.b[i].abs() + self.eq_norm[i] * xnorm);
             if res.abs() > tol {
                 // Recompute d and rv for this row against the current active set.
+                self.ensure_j();
                 self.step_direction(prob, settings, Constraint::Equality(i));
                 return Err(self.infeasible(prob, Constraint::Equality(i)));
             }
@@ -572,10 +691,11 @@ impl Work<'_> {
     fn infeasible(&mut self, prob: &Problem, p: Constraint) -> SolveError {
         self.y_eq[..prob.me()].fill(0.0);
         self.y_ineq[..prob.mi()].fill(0.0);
-        self.y_bounds[..prob.n].fill(0.0);
+        let n = self.n();
+        self.y_bounds[..n].fill(0.0);
         // For an equality, orient the certificate so that its support value is negative.
         let sign = match p {
-            Constraint::Equality(i) if dot(prob.a_row(i), self.x) > prob.b[i] => -1.0,
+            Constraint::Equality(i) if dot(self.a_row(prob, i), self.x) > prob.b[i] => -1.0,
             _ => 1.0,
         };
         self.put_multiplier(p, sign);
@@ -599,7 +719,7 @@ impl Work<'_> {
 
     /// Output multipliers, objective, and the KKT check.
     fn finish(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
-        let n = prob.n;
+        let n = self.n();
         for k in 0..self.state.n_active {
             let (c, u) = (self.active[k], self.u[k]);
             self.put_multiplier(c, u);
@@ -631,10 +751,10 @@ impl Work<'_> {
             };
         }
         for k in 0..prob.me() {
-            add_row_term(prob.a_row(k), self.y_eq[k], self.d, self.rv);
+            add_row_term(self.a_row(prob, k), self.y_eq[k], self.d, self.rv);
         }
         for k in 0..prob.mi() {
-            add_row_term(prob.c_row(k), self.y_ineq[k], self.d, self.rv);
+            add_row_term(self.c_row(prob, k), self.y_ineq[k], self.d, self.rv);
         }
         for j in 0..n {
             let y = self.y_bounds[j];
@@ -664,7 +784,7 @@ impl Work<'_> {
 
     /// Largest violation of any row side, relative to `|bound| + |row| |x|`.
     fn primal_residual(&self, prob: &Problem) -> f64 {
-        let x = &self.x[..prob.n];
+        let x = &self.x[..self.n()];
         let xnorm = norm2(x);
         let rel = |viol: f64, bound: f64, norm: f64| -> f64 {
             if viol <= 0.0 {
@@ -675,11 +795,11 @@ impl Work<'_> {
         };
         let mut worst = 0.0f64;
         for i in 0..prob.me() {
-            let v = (dot(prob.a_row(i), x) - prob.b[i]).abs();
+            let v = (dot(self.a_row(prob, i), x) - prob.b[i]).abs();
             worst = worst.max(rel(v, prob.b[i], self.eq_norm[i]));
         }
         for i in 0..prob.mi() {
-            let cx = dot(prob.c_row(i), x);
+            let cx = dot(self.c_row(prob, i), x);
             let (lo, hi) = (prob.l[i], prob.u[i]);
             if has_lower(lo) {
                 worst = worst.max(rel(lo - cx, lo, self.ineq_norm[i]));
@@ -705,11 +825,11 @@ impl Work<'_> {
 
     /// `d = J' n_c` for the GI normal of `c`.
     fn compute_d(&mut self, prob: &Problem, c: Constraint) {
-        let n = prob.n;
+        let n = self.n();
         let (row, sign) = match c {
-            Constraint::Equality(i) => (Some(prob.a_row(i)), 1.0),
-            Constraint::IneqLower(i) => (Some(prob.c_row(i)), 1.0),
-            Constraint::IneqUpper(i) => (Some(prob.c_row(i)), -1.0),
+            Constraint::Equality(i) => (Some(self.a_row(prob, i)), 1.0),
+            Constraint::IneqLower(i) => (Some(self.c_row(prob, i)), 1.0),
+            Constraint::IneqUpper(i) => (Some(self.c_row(prob, i)), -1.0),
             Constraint::BoundLower(_) => (None, 1.0),
             Constraint::BoundUpper(_) => (None, -1.0),
         };
@@ -726,6 +846,19 @@ impl Work<'_> {
                 }
             }
             _ => unreachable!(),
+        }
+    }
+
+    /// `n_c' x` for the GI normal of `c`.
+    #[inline]
+    fn normal_dot_x(&self, prob: &Problem, c: Constraint) -> f64 {
+        let x = &self.x[..self.n()];
+        match c {
+            Constraint::Equality(i) => dot(self.a_row(prob, i), x),
+            Constraint::IneqLower(i) => dot(self.c_row(prob, i), x),
+            Constraint::IneqUpper(i) => -dot(self.c_row(prob, i), x),
+            Constraint::BoundLower(j) => x[j],
+            Constraint::BoundUpper(j) => -x[j],
         }
     }
 
@@ -769,18 +902,6 @@ fn add_row_term(row: &[f64], y: f64, res: &mut [f64], abs: &mut [f64]) {
     for ((r, a), &v) in res.iter_mut().zip(abs.iter_mut()).zip(row) {
         *r += v * y;
         *a += (v * y).abs();
-    }
-}
-
-/// `n_c' v` for the GI normal of `c`.
-#[inline]
-pub(crate) fn normal_dot(prob: &Problem, c: Constraint, v: &[f64]) -> f64 {
-    match c {
-        Constraint::Equality(i) => dot(prob.a_row(i), v),
-        Constraint::IneqLower(i) => dot(prob.c_row(i), v),
-        Constraint::IneqUpper(i) => -dot(prob.c_row(i), v),
-        Constraint::BoundLower(j) => v[j],
-        Constraint::BoundUpper(j) => -v[j],
     }
 }
 

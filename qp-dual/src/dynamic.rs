@@ -6,6 +6,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::active_set::{solve_with, State, Storage, Work};
+use crate::linalg::Runtime;
 use crate::problem::Problem;
 use crate::status::{
     Constraint, Field, InputError, InputErrorKind, Settings, Solution, SolveError, WarmStart,
@@ -52,6 +53,7 @@ pub struct DynSolver {
     y_bounds: Vec<f64>,
     q_shift: Vec<f64>,
     x_prev: Vec<f64>,
+    tau: Vec<f64>,
     state: State,
 }
 
@@ -81,6 +83,7 @@ impl DynSolver {
             y_bounds: vec![0.0; n],
             q_shift: vec![0.0; n],
             x_prev: vec![0.0; n],
+            tau: vec![0.0; n],
             state: State::default(),
         }
     }
@@ -136,9 +139,11 @@ impl DynSolver {
 }
 
 impl Storage for DynSolver {
-    fn work(&mut self, n: usize) -> Work<'_> {
+    type Dim = Runtime;
+
+    fn work(&mut self, n: usize) -> Work<'_, Runtime> {
         Work {
-            n,
+            dim: Runtime(n),
             j0: &mut self.j0,
             j: &mut self.j,
             r: &mut self.r,
@@ -158,6 +163,7 @@ impl Storage for DynSolver {
             y_bounds: &mut self.y_bounds,
             q_shift: &mut self.q_shift,
             x_prev: &mut self.x_prev,
+            tau: &mut self.tau,
             state: &mut self.state,
         }
     }

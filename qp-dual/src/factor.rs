@@ -5,56 +5,71 @@
 //! it works on whole columns: `d = J' n_p` takes one dot product per column, and a rotation
 //! mixes two columns. `R` is column-major too (column `k` uses rows `0..=k`).
 
-use crate::linalg::{axpy, dot, hypot, sqrt};
+use crate::linalg::{axpy, dot, hypot, sqrt, Dim};
 
 /// Cholesky `P + shift I = L L'` (reading the lower triangle of the row-major `p`), then
 /// `L^-1` row-major into `j0` — which is `J = L^-T` column-major. `scratch` (n*n) receives `L`.
 ///
 /// Fails with `(pivot, value)` when a pivot is not positive relative to the largest diagonal.
 pub(crate) fn cholesky_inverse(
-    n: usize,
+    dim: impl Dim,
     p: &[f64],
     shift: f64,
     scratch: &mut [f64],
     j0: &mut [f64],
     pivot_tolerance: f64,
 ) -> Result<(), (usize, f64)> {
-    let l = &mut scratch[..n * n];
-    let max_diag = max_diagonal(n, p);
+    let n = dim.get();
+    let p = &p[..n * n];
+    let max_diag = max_diagonal(dim, p);
     let tol = pivot_tolerance * max_diag;
-    for i in 0..n {
-        for k in 0..=i {
-            let (done, row_i) = l.split_at_mut(i * n);
-            let li = &row_i[..n];
-            let s = if k == i {
-                p[i * n + i] + shift - dot(&li[..i], &li[..i])
-            } else {
-                p[i * n + k] - dot(&li[..k], &done[k * n..k * n + k])
-            };
-            if k == i {
-                // `!(s > tol)` also catches NaN.
-                if !(s > tol) || max_diag == 0.0 {
-                    return Err((i, s));
-                }
-                row_i[i] = sqrt(s);
-            } else {
-                row_i[k] = s / done[k * n + k];
+    // Right-looking Cholesky P = U'U on the upper triangle of a row-major copy: every update
+    // is a row operation. For small n the rows are updated over their full length (twice the
+    // flops of the triangle, but fixed trip counts the compiler unrolls); what lands below the
+    // diagonal is scratch that nothing reads.
+    let full = n <= FULL_ROW_LIMIT;
+    let u = &mut scratch[..n * n];
+    u.copy_from_slice(p);
+    for k in 0..n {
+        let (top, rest) = u.split_at_mut((k + 1) * n);
+        let row_k = &mut top[k * n..k * n + n];
+        let pivot = row_k[k] + shift;
+        // `!(pivot > tol)` also catches NaN.
+        if !(pivot > tol) || max_diag == 0.0 {
+            return Err((k, pivot));
+        }
+        let d = sqrt(pivot);
+        let inv = 1.0 / d;
+        let from = if full { 0 } else { k + 1 };
+        for v in &mut row_k[from..] {
+            *v *= inv;
+        }
+        row_k[k] = d;
+        let row_k = &*row_k;
+        for (i, row_i) in rest.chunks_exact_mut(n).enumerate() {
+            let i = k + 1 + i;
+            let f = row_k[i];
+            if f != 0.0 {
+                let from = if full { 0 } else { i };
+                axpy(-f, &row_k[from..], &mut row_i[from..]);
             }
         }
     }
-    // Rows of X = L^-1: X[i][k] = (delta_ik - sum_{m<i} L[i][m] X[m][k]) / L[i][i].
+    // Rows of X = L^-1 with L = U': X[i] = (e_i - sum_{m<i} U[m][i] X[m]) / U[i][i]. X is
+    // lower triangular (row m is zero past m), so full-length rows are exact too.
     let j0 = &mut j0[..n * n];
     for i in 0..n {
         let (done, rest) = j0.split_at_mut(i * n);
         let xi = &mut rest[..n];
         xi.fill(0.0);
         for m in 0..i {
-            let lim = l[i * n + m];
-            if lim != 0.0 {
-                axpy(-lim, &done[m * n..m * n + m + 1], &mut xi[..m + 1]);
+            let f = u[m * n + i];
+            if f != 0.0 {
+                let len = if full { n } else { m + 1 };
+                axpy(-f, &done[m * n..m * n + len], &mut xi[..len]);
             }
         }
-        let inv = 1.0 / l[i * n + i];
+        let inv = 1.0 / u[i * n + i];
         for v in &mut xi[..i] {
             *v *= inv;
         }
@@ -63,8 +78,12 @@ pub(crate) fn cholesky_inverse(
     Ok(())
 }
 
+/// Up to this size the factorization works on whole rows (see `cholesky_inverse`).
+const FULL_ROW_LIMIT: usize = 40;
+
 /// `max_i |P_ii|`: the scale of `P` for pivot and proximal tolerances.
-pub(crate) fn max_diagonal(n: usize, p: &[f64]) -> f64 {
+pub(crate) fn max_diagonal(dim: impl Dim, p: &[f64]) -> f64 {
+    let n = dim.get();
     (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()))
 }
 
@@ -77,8 +96,9 @@ pub(crate) fn givens(a: f64, b: f64) -> (f64, f64, f64) {
 
 /// Columns `i < k` of a column-major matrix with `n` rows:
 /// `(col_i, col_k) <- (c col_i + s col_k, c col_k - s col_i)`.
-#[inline]
-pub(crate) fn rotate_columns(m: &mut [f64], n: usize, i: usize, k: usize, c: f64, s: f64) {
+#[inline(always)]
+pub(crate) fn rotate_columns(dim: impl Dim, m: &mut [f64], i: usize, k: usize, c: f64, s: f64) {
+    let n = dim.get();
     let (left, right) = m.split_at_mut(k * n);
     let ci = &mut left[i * n..i * n + n];
     let ck = &mut right[..n];
@@ -94,7 +114,8 @@ pub(crate) fn rotate_columns(m: &mut [f64], n: usize, i: usize, k: usize, c: f64
 /// rotation among them leaves the state's meaning unchanged; afterwards the primal step
 /// direction is `z = d[q] * J[:, q]`, and `d[0..=q]` is the column `R` gains if the row is
 /// added. Exact zeros are skipped.
-pub(crate) fn rotate_into_first(d: &mut [f64], j: &mut [f64], n: usize, q: usize) {
+pub(crate) fn rotate_into_first(dim: impl Dim, d: &mut [f64], j: &mut [f64], q: usize) {
+    let n = dim.get();
     for i in (q + 1..n).rev() {
         let b = d[i];
         if b == 0.0 {
@@ -104,13 +125,41 @@ pub(crate) fn rotate_into_first(d: &mut [f64], j: &mut [f64], n: usize, q: usize
         let (c, s, h) = givens(a, b);
         d[i - 1] = h;
         d[i] = 0.0;
-        rotate_columns(j, n, i - 1, i, c, s);
+        rotate_columns(dim, j, i - 1, i, c, s);
     }
+}
+
+/// Householder reflector `H = I - tau v v'` (with `v[0] = 1`) mapping `x` to
+/// `(beta, 0, ..., 0)`, `|beta| = norm = |x|`: `x[0]` becomes `beta`, `x[1..]` becomes
+/// `v[1..]`. Returns `tau`. The sign of `beta` is opposite to `x[0]` (no cancellation).
+pub(crate) fn make_reflector(x: &mut [f64], norm: f64) -> f64 {
+    let alpha = x[0];
+    let beta = if alpha >= 0.0 { -norm } else { norm };
+    let tau = (beta - alpha) / beta;
+    let scale = 1.0 / (alpha - beta);
+    for v in &mut x[1..] {
+        *v *= scale;
+    }
+    x[0] = beta;
+    tau
+}
+
+/// Applies reflector `k` (vector below the diagonal of `col_k`, i.e. `v = (1, col_k[k+1..])`
+/// acting on rows `k..n`) to `y`.
+#[inline]
+pub(crate) fn apply_reflector(col_k: &[f64], tau: f64, k: usize, y: &mut [f64]) {
+    let n = col_k.len();
+    let v = &col_k[k + 1..n];
+    let (head, tail) = y[k..n].split_at_mut(1);
+    let s = tau * (head[0] + dot(v, tail));
+    head[0] -= s;
+    axpy(-s, v, tail);
 }
 
 /// Removes column `l` of the `q x q` upper-triangular `R` and restores it to triangular form
 /// with rotations of adjacent rows, applying each to the matching columns of `J`.
-pub(crate) fn drop_column(r: &mut [f64], j: &mut [f64], n: usize, q: usize, l: usize) {
+pub(crate) fn drop_column(dim: impl Dim, r: &mut [f64], j: &mut [f64], q: usize, l: usize) {
+    let n = dim.get();
     // Shift columns l+1..q one to the left; column k (new index) then has a subdiagonal
     // entry at row k+1.
     for k in l..q - 1 {
@@ -133,12 +182,13 @@ pub(crate) fn drop_column(r: &mut [f64], j: &mut [f64], n: usize, q: usize, l: u
             r[col * n + k] = c * x + s * y;
             r[col * n + k + 1] = c * y - s * x;
         }
-        rotate_columns(j, n, k, k + 1, c, s);
+        rotate_columns(dim, j, k, k + 1, c, s);
     }
 }
 
 /// Solves `R v = w` in place for the leading `q x q` block of the column-major `R`.
-pub(crate) fn back_substitute(r: &[f64], n: usize, q: usize, v: &mut [f64]) {
+pub(crate) fn back_substitute(dim: impl Dim, r: &[f64], q: usize, v: &mut [f64]) {
+    let n = dim.get();
     for k in (0..q).rev() {
         let vk = v[k] / r[k * n + k];
         v[k] = vk;

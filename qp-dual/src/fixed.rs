@@ -1,6 +1,7 @@
 //! The const-generic front-end: problem and workspace as arrays, no heap at all.
 
 use crate::active_set::{solve_with, State, Storage, Work};
+use crate::linalg::Const;
 use crate::problem::Problem;
 use crate::status::{Constraint, Settings, Solution, SolveError, WarmStart};
 
@@ -95,6 +96,7 @@ pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize> {
     y_bounds: [f64; N],
     q_shift: [f64; N],
     x_prev: [f64; N],
+    tau: [f64; N],
     state: State,
 }
 
@@ -128,6 +130,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
             y_bounds: [0.0; N],
             q_shift: [0.0; N],
             x_prev: [0.0; N],
+            tau: [0.0; N],
             state: State::default(),
         }
     }
@@ -156,9 +159,12 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
 }
 
 impl<const N: usize, const ME: usize, const MI: usize> Storage for FixedSolver<N, ME, MI> {
-    fn work(&mut self, n: usize) -> Work<'_> {
+    type Dim = Const<N>;
+
+    fn work(&mut self, n: usize) -> Work<'_, Const<N>> {
+        debug_assert_eq!(n, N);
         Work {
-            n,
+            dim: Const::<N>,
             j0: self.j0.as_flattened_mut(),
             j: self.j.as_flattened_mut(),
             r: self.r.as_flattened_mut(),
@@ -178,6 +184,7 @@ impl<const N: usize, const ME: usize, const MI: usize> Storage for FixedSolver<N
             y_bounds: &mut self.y_bounds,
             q_shift: &mut self.q_shift,
             x_prev: &mut self.x_prev,
+            tau: &mut self.tau,
             state: &mut self.state,
         }
     }

@@ -2,24 +2,71 @@
 //! `dot` keeps four independent partial sums (a single running sum would serialise on the
 //! floating-point add latency).
 
+/// The number of variables: a compile-time constant ([`Const`], fixed-size solver) or a
+/// runtime value ([`Runtime`]). The algorithm is written once over this; monomorphised for
+/// `Const<N>`, its loops get fixed trip counts the compiler unrolls and vectorises.
+pub(crate) trait Dim: Copy {
+    fn get(self) -> usize;
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Const<const N: usize>;
+
+impl<const N: usize> Dim for Const<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+#[cfg(feature = "alloc")]
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Runtime(pub usize);
+
+#[cfg(feature = "alloc")]
+impl Dim for Runtime {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
+    }
+}
+
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let mut acc = [0.0f64; 4];
-    let chunks = n / 4;
-    for c in 0..chunks {
-        let (x, y) = (&a[4 * c..4 * c + 4], &b[4 * c..4 * c + 4]);
-        acc[0] += x[0] * y[0];
-        acc[1] += x[1] * y[1];
-        acc[2] += x[2] * y[2];
-        acc[3] += x[3] * y[3];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
     }
     let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
-    for i in 4 * chunks..n {
-        s += a[i] * b[i];
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
     }
     s
+}
+
+/// Whether every entry is finite, in one vectorisable pass: `v * 0` is NaN exactly for an
+/// infinity or a NaN.
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let c = v.chunks_exact(4);
+    let r = c.remainder();
+    for x in c {
+        for k in 0..4 {
+            acc[k] += x[k] * 0.0;
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for x in r {
+        s += x * 0.0;
+    }
+    s == 0.0
 }
 
 /// `y += alpha x`
@@ -59,6 +106,12 @@ pub(crate) fn hypot(a: f64, b: f64) -> f64 {
 /// Euclidean norm.
 #[inline]
 pub(crate) fn norm2(v: &[f64]) -> f64 {
+    // Fast path: the plain sum of squares, unless it overflowed or may have lost digits to
+    // underflow.
+    let s = dot(v, v);
+    if s.is_finite() && (s > 1e-280 || s == 0.0) {
+        return sqrt(s);
+    }
     let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     if big == 0.0 || !big.is_finite() {
         return big;

@@ -10,13 +10,14 @@
 //! Matrices are dense and row-major. A bound whose magnitude is [`INFINITY_BOUND`] or more
 //! counts as absent (so `f64::INFINITY`, `-f64::INFINITY` and `±1e20` all mean "no bound").
 
+use crate::linalg::all_finite;
 use crate::status::{Field, InputError, InputErrorKind};
 
 /// Bounds with magnitude at or above this value are treated as infinite (as in OSQP and
 /// qp-json.md).
 pub const INFINITY_BOUND: f64 = 1e20;
 
-/// Relative tolerance of the symmetry check on `P` (relative to its largest entry).
+/// Tolerance of the symmetry check on `P`, relative to its largest diagonal entry.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 
 /// A QP as borrowed, row-major slices. The runtime-sized front-end takes this directly; the
@@ -86,18 +87,6 @@ impl<'a> Problem<'a> {
         !self.lb.is_empty()
     }
 
-    /// Row `i` of the equality matrix.
-    #[inline]
-    pub(crate) fn a_row(&self, i: usize) -> &'a [f64] {
-        &self.a[i * self.n..(i + 1) * self.n]
-    }
-
-    /// Row `i` of the inequality matrix.
-    #[inline]
-    pub(crate) fn c_row(&self, i: usize) -> &'a [f64] {
-        &self.c[i * self.n..(i + 1) * self.n]
-    }
-
     /// Lower bound of variable `j` (`-inf` when the problem has no bounds).
     #[inline]
     pub(crate) fn lower_bound(&self, j: usize) -> f64 {
@@ -159,6 +148,9 @@ fn check_len(field: Field, got: usize, expected: usize) -> Result<(), InputError
 }
 
 fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
+    if all_finite(values) {
+        return Ok(());
+    }
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(index) => Err(InputError {
@@ -170,8 +162,19 @@ fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
 }
 
 fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
-    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Relative to the largest diagonal entry (for a positive definite P no entry is larger);
+    // one branch-free pass, then a search only if something is off.
+    let scale = (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()));
     let tol = SYMMETRY_TOLERANCE * scale;
+    let mut worst = 0.0f64;
+    for i in 0..n {
+        for j in 0..i {
+            worst = worst.max((p[i * n + j] - p[j * n + i]).abs());
+        }
+    }
+    if worst <= tol {
+        return Ok(());
+    }
     for i in 0..n {
         for j in 0..i {
             if (p[i * n + j] - p[j * n + i]).abs() > tol {
