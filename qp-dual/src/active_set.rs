@@ -723,6 +723,12 @@ impl<D: Dim> Work<'_, D> {
         for k in 0..self.state.n_active {
             let (c, u) = (self.active[k], self.u[k]);
             self.put_multiplier(c, u);
+            // An active bound holds exactly (it is off by rounding otherwise).
+            match c {
+                Constraint::BoundLower(j) => self.x[j] = prob.lb[j],
+                Constraint::BoundUpper(j) => self.x[j] = prob.ub[j],
+                _ => {}
+            }
         }
         // Stationarity residual (into d) and the sum of absolute terms (into rv); Px first,
         // which also gives the objective.

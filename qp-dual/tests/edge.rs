@@ -592,3 +592,20 @@ fn iteration_cap_is_reported() {
         SolveError::MaxIterations { iterations: 3 }
     );
 }
+
+#[test]
+fn active_bounds_hold_exactly() {
+    // min (x - 1)^2 s.t. x <= 0.5: the answer is the bound itself, not a rounding of it.
+    let owned = Owned {
+        n: 1,
+        p: vec![2.0],
+        q: vec![-2.0],
+        lb: vec![-INF],
+        ub: vec![0.5],
+        ..Owned::default()
+    };
+    let (s, r) = solve(&owned);
+    r.unwrap();
+    assert_eq!(s.solution().x, &[0.5]);
+    assert_eq!(s.solution().active_set, &[Constraint::BoundUpper(0)]);
+}
