@@ -268,3 +268,63 @@ fn the_cone_and_a_minimum_normal_force_are_options() {
     ns.solve(&sim.inputs, &sim.targets).unwrap();
     check_qp("non-sequential cone", sim.t, &ns);
 }
+
+#[test]
+fn the_report_writes_json_csv_svg_and_qp_dumps() {
+    use balance::report;
+    let model = Model::humanoid();
+    let mut config = Config::default_for(&model);
+    config.duration = 0.3;
+    let mut dump = None;
+    let mut results = Vec::new();
+    for row in Row::ALL {
+        let r = run_row_with(&model, &config, row, 2, &mut |sim, _| {
+            if row == Row::NonSequential {
+                dump = Some(report::qp_json(
+                    "ns",
+                    &sim.nonseq.problem(),
+                    &sim.nonseq.solution(),
+                ));
+            }
+        })
+        .unwrap();
+        results.push(r);
+    }
+    let table = report::table(&results, "test");
+    assert!(table.contains("431.0/406.0") && table.lines().count() >= 7);
+    let v = report::to_json(&results, &config, "default");
+    assert_eq!(v["runs"], 2);
+    assert_eq!(v["rows"].as_array().unwrap().len(), 5);
+    assert_eq!(v["rows"][4]["fo"], "nonseq");
+    assert!(v["rows"][4]["timing_us"]["fo"].is_null());
+    for key in ["max", "avg", "median", "p99"] {
+        assert!(v["rows"][3]["timing_us"]["mo"][key].as_f64().unwrap() > 0.0);
+    }
+    for key in [
+        "com_error_final_m",
+        "com_error_max_after_2_5s_m",
+        "foot_drift_max_m",
+        "foot_rotation_drift_max_rad",
+        "friction_violation_max_n",
+        "wrench_residual_max",
+        "momentum_residual_max",
+        "qp_iterations_max",
+    ] {
+        assert!(v["rows"][0]["metrics"][key].is_number(), "{key}");
+    }
+    let dir = std::env::temp_dir().join(format!("balance-report-{}", std::process::id()));
+    report::write_csv(&dir, &results).unwrap();
+    let csv = std::fs::read_to_string(dir.join("row4.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + config.steps());
+    report::write_plots(&dir, &results, &model.sole_geometry()).unwrap();
+    let svg = std::fs::read_to_string(dir.join("com_y.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("<text"));
+    std::fs::remove_dir_all(&dir).ok();
+    let d = dump.unwrap();
+    assert_eq!(d["n"], 38);
+    assert_eq!(d["A"].as_array().unwrap().len(), 24);
+    assert_eq!(d["C"].as_array().unwrap().len(), 8);
+    assert!(d["l"][0].is_null() && d["u"][0] == 0.0);
+    assert_eq!(d["solution"]["status"], "optimal");
+    assert_eq!(d["solution"]["x"].as_array().unwrap().len(), 38);
+}

@@ -2,6 +2,8 @@
 //!
 //! ```text
 //! balance dynamics [--urdf PATH] [--feet A,B] [--hands C,D] [STATE.json | -]
+//! balance table3 [--weights default|paper] [--runs N] [--json FILE] [--csv DIR]
+//!                [--plot DIR] [--dump-qps DIR]
 //! ```
 //!
 //! Subcommands are dispatched from [`COMMANDS`]; add one by adding a row there.
@@ -37,11 +39,18 @@ impl Failure {
 type Command = fn(&[String]) -> Result<(), Failure>;
 
 /// The subcommands: name, one-line synopsis, entry point.
-const COMMANDS: &[(&str, &str, Command)] = &[(
-    "dynamics",
-    "dynamics [--urdf PATH] [--feet A,B] [--hands C,D] [STATE.json | -]\n      print the dynamics of a state (JSON in, JSON out; no file or '-' reads stdin)",
-    dynamics,
-)];
+const COMMANDS: &[(&str, &str, Command)] = &[
+    (
+        "dynamics",
+        "dynamics [--urdf PATH] [--feet A,B] [--hands C,D] [STATE.json | -]\n      print the dynamics of a state (JSON in, JSON out; no file or '-' reads stdin)",
+        dynamics,
+    ),
+    (
+        "table3",
+        "table3 [--weights default|paper] [--runs N] [--json FILE] [--csv DIR] [--plot DIR] [--dump-qps DIR]\n      run the 35 mm CoM-shift experiment for the five rows of the paper's Table 3 and print\n      the timings beside the paper's and the task metrics",
+        table3,
+    ),
+];
 
 fn usage() -> String {
     let mut s = String::from("usage: balance <command> [options]\n\ncommands:\n");
@@ -299,4 +308,151 @@ fn dynamics_json(
     }
     out.insert("hands".into(), Value::Object(h));
     Value::Object(out)
+}
+
+fn table3(args: &[String]) -> Result<(), Failure> {
+    use balance::controllers::QpController;
+    use balance::experiment::{run_row_with, Config, Row, Simulation, StepRecord};
+    use balance::report;
+    use std::path::PathBuf;
+
+    let mut paper = false;
+    let mut runs = 20usize;
+    let mut json_out: Option<PathBuf> = None;
+    let mut csv_dir: Option<PathBuf> = None;
+    let mut plot_dir: Option<PathBuf> = None;
+    let mut dump_dir: Option<PathBuf> = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |flag: &str| {
+            it.next()
+                .cloned()
+                .ok_or_else(|| Failure::usage(format!("{flag} needs a value")))
+        };
+        match a.as_str() {
+            "--weights" => match value("--weights")?.as_str() {
+                "paper" => paper = true,
+                "default" => paper = false,
+                other => {
+                    return Err(Failure::usage(format!(
+                        "--weights is 'default' or 'paper', not {other:?}"
+                    )))
+                }
+            },
+            "--runs" => {
+                let v = value("--runs")?;
+                runs = v.parse().ok().filter(|&n: &usize| n >= 1).ok_or_else(|| {
+                    Failure::usage(format!("--runs needs a count >= 1, not {v:?}"))
+                })?;
+            }
+            "--json" => json_out = Some(value("--json")?.into()),
+            "--csv" => csv_dir = Some(value("--csv")?.into()),
+            "--plot" => plot_dir = Some(value("--plot")?.into()),
+            "--dump-qps" => dump_dir = Some(value("--dump-qps")?.into()),
+            "-h" | "--help" => {
+                print!("{}", usage());
+                return Ok(());
+            }
+            s => return Err(Failure::usage(format!("unknown argument {s:?}"))),
+        }
+    }
+    let model = Model::humanoid();
+    let config = if paper {
+        Config::paper_for(&model)
+    } else {
+        Config::default_for(&model)
+    };
+    let weights_name = if paper {
+        "paper (W_theta = I)"
+    } else {
+        "default (W_theta = 1e-4 I)"
+    };
+    let mut results = Vec::new();
+    let mut dumps: Vec<(String, Vec<Value>)> = Vec::new();
+    for row in Row::ALL {
+        let mut fo: Vec<Value> = Vec::new();
+        let mut mo: Vec<Value> = Vec::new();
+        let dumping = dump_dir.is_some();
+        let mut hook = |sim: &Simulation, rec: &StepRecord| {
+            if !dumping {
+                return;
+            }
+            let k = (rec.t / config.dt).round() as usize;
+            let add = |list: &mut Vec<Value>, what: &str, c: &dyn QpController| {
+                let name = format!("row{} {what} step {k} t={:.2}", row.number(), rec.t);
+                list.push(report::qp_json(&name, &c.problem(), &c.solution()));
+            };
+            match row {
+                Row::QpPinv => add(&mut fo, "FO-QP (16)", &sim.fo_qp),
+                Row::PinvQp => add(&mut mo, "MO-QP (17)", &sim.mo_qp),
+                Row::QpQp => {
+                    add(&mut fo, "FO-QP (16)", &sim.fo_qp);
+                    add(&mut mo, "MO-QP (17)", &sim.mo_qp);
+                }
+                Row::NonSequential => add(&mut fo, "non-sequential QP", &sim.nonseq),
+                Row::PinvPinv => {}
+            }
+        };
+        let r = run_row_with(&model, &config, row, runs, &mut hook)
+            .map_err(|e| Failure::run(e.to_string()))?;
+        let n = row.number();
+        if !fo.is_empty() {
+            let which = if row == Row::NonSequential {
+                "nonseq"
+            } else {
+                "fo"
+            };
+            dumps.push((format!("row{n}_{which}.json"), fo));
+        }
+        if !mo.is_empty() {
+            dumps.push((format!("row{n}_mo.json"), mo));
+        }
+        results.push(r);
+    }
+    println!("{}", report::table(&results, weights_name));
+    println!("Task metrics ({weights_name}; CoM target: +35 mm in y over 2 s, held to 3 s)");
+    println!("{}", report::metrics_table(&results));
+    if let Some(path) = &json_out {
+        let v = report::to_json(&results, &config, weights_name);
+        let mut s = serde_json::to_string_pretty(&v).map_err(|e| Failure::run(e.to_string()))?;
+        s.push('\n');
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| Failure::run(format!("cannot create {}: {e}", parent.display())))?;
+        }
+        std::fs::write(path, s)
+            .map_err(|e| Failure::run(format!("cannot write {}: {e}", path.display())))?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(dir) = &csv_dir {
+        report::write_csv(dir, &results)
+            .map_err(|e| Failure::run(format!("cannot write CSV into {}: {e}", dir.display())))?;
+        println!("wrote {}/row1.csv .. row5.csv", dir.display());
+    }
+    if let Some(dir) = &plot_dir {
+        report::write_plots(dir, &results, &model.sole_geometry())
+            .map_err(|e| Failure::run(format!("cannot draw into {}: {e}", dir.display())))?;
+        println!(
+            "wrote {0}/com_y.svg, {0}/normal_forces.svg, {0}/cop.svg, {0}/solve_times.svg",
+            dir.display()
+        );
+    }
+    if let Some(dir) = &dump_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure::run(format!("cannot create {}: {e}", dir.display())))?;
+        let mut total = 0;
+        for (file, list) in dumps {
+            total += list.len();
+            let path = dir.join(&file);
+            let s = serde_json::to_string(&Value::Array(list))
+                .map_err(|e| Failure::run(e.to_string()))?;
+            std::fs::write(&path, s)
+                .map_err(|e| Failure::run(format!("cannot write {}: {e}", path.display())))?;
+        }
+        println!(
+            "wrote {total} QPs (qp-json, with our solution) into {}",
+            dir.display()
+        );
+    }
+    Ok(())
 }
