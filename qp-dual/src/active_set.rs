@@ -17,8 +17,8 @@
 //! 5. multipliers to the output convention, objective, KKT check.
 
 use crate::factor::{
-    apply_reflector, back_substitute, cholesky_inverse, drop_column, make_reflector, max_diagonal,
-    rotate_into_first,
+    apply_reflector, back_substitute, backward_solve, cholesky, drop_column, forward_solve,
+    invert_factor, make_reflector, max_diagonal, rotate_into_first,
 };
 use crate::linalg::{axpy, dot, norm2, Dim};
 use crate::problem::{has_lower, has_upper, Problem};
@@ -38,7 +38,7 @@ pub(crate) struct State {
     pub n_active: usize,
     pub iterations: usize,
     pub objective: f64,
-    /// `n` of the factorization held in `j0`, if any.
+    /// `n` of the factorization held in `chol`, if any.
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
@@ -78,8 +78,9 @@ pub(crate) struct Work<'w, D: Dim> {
     /// Number of variables of the problem being solved (the layout stride of `J` and `R`):
     /// a compile-time constant for the fixed-size solver, so its loops have fixed trip counts.
     pub dim: D,
-    /// `L^-1` row-major (= `J = L^-T` column-major at the start of a solve).
-    pub j0: &'w mut [f64],
+    /// The Cholesky factor `U` of `P` (`P = U'U`), row-major upper triangle; kept between
+    /// solves for `reuse_factorization`. `J0 = U^-1` is formed from it only when needed.
+    pub chol: &'w mut [f64],
     /// Current `J`, column-major.
     pub j: &'w mut [f64],
     /// `R`, column-major; also the Cholesky scratch.
@@ -175,13 +176,13 @@ impl<D: Dim> Work<'_, D> {
         self.finish(prob, settings)
     }
 
-    /// Factors `P` into `j0`; falls back to `P + rho I` (proximal) when `P` is semidefinite.
+    /// Factors `P` into `chol`; falls back to `P + rho I` (proximal) when `P` is semidefinite.
     fn factor(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
         let n = self.n();
         self.state.factored_n = None;
         let tol = settings.pivot_tolerance;
         let not_convex = |(pivot, value)| SolveError::NotConvex { pivot, value };
-        match cholesky_inverse(self.dim, prob.p, 0.0, self.r, self.j0, tol) {
+        match cholesky(self.dim, prob.p, 0.0, self.chol, tol) {
             Ok(()) => self.state.shift = 0.0,
             Err(failed) => {
                 let scale = max_diagonal(self.dim, prob.p);
@@ -190,11 +191,10 @@ impl<D: Dim> Work<'_, D> {
                 }
                 // Semidefinite up to rounding, or truly indefinite?
                 let probe = 100.0 * n as f64 * f64::EPSILON * scale;
-                cholesky_inverse(self.dim, prob.p, probe, self.r, self.j0, tol)
+                cholesky(self.dim, prob.p, probe, self.chol, tol)
                     .map_err(|_| not_convex(failed))?;
                 let rho = settings.proximal * scale;
-                cholesky_inverse(self.dim, prob.p, rho, self.r, self.j0, tol)
-                    .map_err(|_| not_convex(failed))?;
+                cholesky(self.dim, prob.p, rho, self.chol, tol).map_err(|_| not_convex(failed))?;
                 self.state.shift = rho;
             }
         }
@@ -244,7 +244,7 @@ impl<D: Dim> Work<'_, D> {
         self.main_loop(prob, settings, cap)
     }
 
-    /// The proximal-point outer loop for semidefinite `P`: `j0` holds the factor of
+    /// The proximal-point outer loop for semidefinite `P`: `chol` holds the factor of
     /// `P + rho I`; each step solves with `q - rho x_k`, warm-started from the last active set.
     fn proximal(
         &mut self,
@@ -307,7 +307,6 @@ impl<D: Dim> Work<'_, D> {
 
     fn reset(&mut self, prob: &Problem) {
         let n = self.n();
-        self.j[..n * n].copy_from_slice(&self.j0[..n * n]);
         self.eq_flags[..prob.me()].fill(0);
         self.ineq_flags[..prob.mi()].fill(0);
         self.bound_flags[..n].fill(0);
@@ -563,10 +562,9 @@ impl<D: Dim> Work<'_, D> {
     fn solve_on_equalities(&mut self, prob: &Problem) {
         let n = self.n();
         let q = self.state.n_active;
-        // g = Q' J0' q, into d (J0 column c has entries 0..=c only).
-        for c in 0..n {
-            self.d[c] = dot(&self.j0[c * n..c * n + c + 1], &prob.q[..c + 1]);
-        }
+        // g = Q' J0' q, into d.
+        self.d[..n].copy_from_slice(&prob.q[..n]);
+        forward_solve(self.dim, self.chol, self.d);
         for k in 0..q {
             apply_reflector(&self.r[k * n..k * n + n], self.tau[k], k, self.d);
         }
@@ -582,13 +580,8 @@ impl<D: Dim> Work<'_, D> {
         for k in (0..q).rev() {
             apply_reflector(&self.r[k * n..k * n + n], self.tau[k], k, self.d);
         }
-        self.x[..n].fill(0.0);
-        for c in 0..n {
-            let coef = self.d[c];
-            if coef != 0.0 {
-                axpy(coef, &self.j0[c * n..c * n + c + 1], &mut self.x[..c + 1]);
-            }
-        }
+        self.x[..n].copy_from_slice(&self.d[..n]);
+        backward_solve(self.dim, self.chol, self.x);
     }
 
     /// Phase 1: the equality rows, as a left-looking Householder QR of `B = J0' A'` — the
@@ -604,9 +597,8 @@ impl<D: Dim> Work<'_, D> {
             let a = self.a_row(prob, i);
             let (done, rest) = self.r.split_at_mut(q * n);
             let col = &mut rest[..n];
-            for c in 0..n {
-                col[c] = dot(&self.j0[c * n..c * n + c + 1], &a[..c + 1]);
-            }
+            col.copy_from_slice(a);
+            forward_solve(self.dim, self.chol, col);
             let norm = norm2(col);
             for k in 0..q {
                 apply_reflector(&done[k * n..k * n + n], self.tau[k], k, col);
@@ -633,6 +625,7 @@ impl<D: Dim> Work<'_, D> {
             return;
         }
         let n = self.n();
+        invert_factor(self.dim, self.chol, self.j);
         for k in 0..self.state.n_active {
             let v = &self.r[k * n..k * n + n];
             let tau = self.tau[k];

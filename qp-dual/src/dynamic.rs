@@ -34,7 +34,7 @@ use crate::status::{
 pub struct DynSolver {
     pub settings: Settings,
     max: (usize, usize, usize),
-    j0: Vec<f64>,
+    chol: Vec<f64>,
     j: Vec<f64>,
     r: Vec<f64>,
     x: Vec<f64>,
@@ -64,7 +64,7 @@ impl DynSolver {
         DynSolver {
             settings: Settings::default(),
             max: (n, me, mi),
-            j0: vec![0.0; n * n],
+            chol: vec![0.0; n * n],
             j: vec![0.0; n * n],
             r: vec![0.0; n * n],
             x: vec![0.0; n],
@@ -144,7 +144,7 @@ impl Storage for DynSolver {
     fn work(&mut self, n: usize) -> Work<'_, Runtime> {
         Work {
             dim: Runtime(n),
-            j0: &mut self.j0,
+            chol: &mut self.chol,
             j: &mut self.j,
             r: &mut self.r,
             x: &mut self.x[..n],

@@ -7,28 +7,26 @@
 
 use crate::linalg::{axpy, dot, hypot, sqrt, Dim};
 
-/// Cholesky `P + shift I = L L'` (reading the lower triangle of the row-major `p`), then
-/// `L^-1` row-major into `j0` — which is `J = L^-T` column-major. `scratch` (n*n) receives `L`.
+/// Cholesky `P + shift I = U'U` (reading the upper triangle of the row-major `p`) into the
+/// row-major upper triangle of `u`; below the diagonal `u` holds scratch.
 ///
 /// Fails with `(pivot, value)` when a pivot is not positive relative to the largest diagonal.
-pub(crate) fn cholesky_inverse(
+pub(crate) fn cholesky(
     dim: impl Dim,
     p: &[f64],
     shift: f64,
-    scratch: &mut [f64],
-    j0: &mut [f64],
+    u: &mut [f64],
     pivot_tolerance: f64,
 ) -> Result<(), (usize, f64)> {
     let n = dim.get();
     let p = &p[..n * n];
     let max_diag = max_diagonal(dim, p);
     let tol = pivot_tolerance * max_diag;
-    // Right-looking Cholesky P = U'U on the upper triangle of a row-major copy: every update
-    // is a row operation. For small n the rows are updated over their full length (twice the
-    // flops of the triangle, but fixed trip counts the compiler unrolls); what lands below the
-    // diagonal is scratch that nothing reads.
+    // Right-looking: every update is a row operation. For small n the rows are updated over
+    // their full length (twice the flops of the triangle, but fixed trip counts the compiler
+    // unrolls); what lands below the diagonal is never read.
     let full = n <= FULL_ROW_LIMIT;
-    let u = &mut scratch[..n * n];
+    let u = &mut u[..n * n];
     u.copy_from_slice(p);
     for k in 0..n {
         let (top, rest) = u.split_at_mut((k + 1) * n);
@@ -55,13 +53,20 @@ pub(crate) fn cholesky_inverse(
             }
         }
     }
-    // Rows of X = L^-1 with L = U': X[i] = (e_i - sum_{m<i} U[m][i] X[m]) / U[i][i]. X is
-    // lower triangular (row m is zero past m), so full-length rows are exact too.
+    Ok(())
+}
+
+/// `J0 = U^-1` stored column-major, i.e. the rows of `X = L^-1` (`L = U'`) row-major:
+/// `X[i] = (e_i - sum_{m<i} U[m][i] X[m]) / U[i][i]`. `J0 J0' = P^-1`.
+pub(crate) fn invert_factor(dim: impl Dim, u: &[f64], j0: &mut [f64]) {
+    let n = dim.get();
+    let full = n <= FULL_ROW_LIMIT;
     let j0 = &mut j0[..n * n];
     for i in 0..n {
         let (done, rest) = j0.split_at_mut(i * n);
         let xi = &mut rest[..n];
         xi.fill(0.0);
+        // X is lower triangular (row m is zero past m), so full-length rows are exact too.
         for m in 0..i {
             let f = u[m * n + i];
             if f != 0.0 {
@@ -75,7 +80,29 @@ pub(crate) fn cholesky_inverse(
         }
         xi[i] = inv;
     }
-    Ok(())
+}
+
+/// `v <- U^-T v` (forward substitution with `L = U'`, by rows of `U`). `J0' a` for a row `a`.
+pub(crate) fn forward_solve(dim: impl Dim, u: &[f64], v: &mut [f64]) {
+    let n = dim.get();
+    for m in 0..n {
+        let row = &u[m * n..m * n + n];
+        let vm = v[m] / row[m];
+        v[m] = vm;
+        if vm != 0.0 {
+            axpy(-vm, &row[m + 1..], &mut v[m + 1..n]);
+        }
+    }
+}
+
+/// `v <- U^-1 v` (back substitution by rows of `U`). `J0 v`.
+pub(crate) fn backward_solve(dim: impl Dim, u: &[f64], v: &mut [f64]) {
+    let n = dim.get();
+    for i in (0..n).rev() {
+        let row = &u[i * n..i * n + n];
+        let s = v[i] - dot(&row[i + 1..], &v[i + 1..n]);
+        v[i] = s / row[i];
+    }
 }
 
 /// Up to this size the factorization works on whole rows (see `cholesky_inverse`).

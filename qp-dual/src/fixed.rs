@@ -77,7 +77,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
 #[derive(Clone, Debug)]
 pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize> {
     pub settings: Settings,
-    j0: [[f64; N]; N],
+    chol: [[f64; N]; N],
     j: [[f64; N]; N],
     r: [[f64; N]; N],
     x: [f64; N],
@@ -111,7 +111,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
     pub fn new() -> Self {
         FixedSolver {
             settings: Settings::default(),
-            j0: [[0.0; N]; N],
+            chol: [[0.0; N]; N],
             j: [[0.0; N]; N],
             r: [[0.0; N]; N],
             x: [0.0; N],
@@ -165,7 +165,7 @@ impl<const N: usize, const ME: usize, const MI: usize> Storage for FixedSolver<N
         debug_assert_eq!(n, N);
         Work {
             dim: Const::<N>,
-            j0: self.j0.as_flattened_mut(),
+            chol: self.chol.as_flattened_mut(),
             j: self.j.as_flattened_mut(),
             r: self.r.as_flattened_mut(),
             x: &mut self.x,
