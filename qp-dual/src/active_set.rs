@@ -42,6 +42,8 @@ pub(crate) struct State {
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
+    /// Whether any bound of the current problem is finite.
+    pub finite_bounds: bool,
     /// Whether `j` holds `J0 Q` (false right after the equality phase; see `ensure_j`).
     pub j_formed: bool,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
@@ -319,6 +321,9 @@ impl<D: Dim> Work<'_, D> {
         for i in 0..prob.mi() {
             self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
+        // The fixed-size problem always carries bound arrays; most are all infinite.
+        self.state.finite_bounds =
+            prob.has_bounds() && (0..n).any(|j| has_lower(prob.lb[j]) || has_upper(prob.ub[j]));
     }
 
     /// The GI loop: add the most violated row, taking partial steps (dropping the blocking
@@ -407,7 +412,7 @@ impl<D: Dim> Work<'_, D> {
                 }
             }
         }
-        if prob.has_bounds() {
+        if self.state.finite_bounds {
             for (j, &xj) in x.iter().enumerate().take(self.n()) {
                 if self.bound_flags[j] & (LOWER | UPPER) != 0 {
                     continue;
@@ -807,7 +812,11 @@ impl<D: Dim> Work<'_, D> {
                 worst = worst.max(rel(cx - hi, hi, self.ineq_norm[i]));
             }
         }
-        for (j, &xj) in x.iter().enumerate() {
+        for (j, &xj) in
+            x.iter()
+                .enumerate()
+                .take(if self.state.finite_bounds { x.len() } else { 0 })
+        {
             let (lo, hi) = (prob.lower_bound(j), prob.upper_bound(j));
             if has_lower(lo) {
                 worst = worst.max(rel(lo - xj, lo, 1.0));
