@@ -280,6 +280,26 @@ impl Simulation {
     /// One control step of `row`: dynamics, references, FO, MO (each timed), the metrics of
     /// the step, then integration to `t + dt`. Allocates nothing.
     pub fn step(&mut self, row: Row) -> Result<StepRecord, ControlError> {
+        let (timing, fo_it, mo_it) = self.control(row)?;
+        let record = self.observe(timing, fo_it, mo_it);
+        // Semi-implicit Euler.
+        let dt = self.config.dt;
+        for i in 0..NV {
+            self.qdd[i] = self.accel[i];
+        }
+        self.qd.axpy(dt, &self.qdd, 1.0);
+        self.dq.copy_from(&self.qd);
+        self.dq *= dt;
+        integrate_into(&self.model, &self.q, &self.dq, &mut self.q_next);
+        std::mem::swap(&mut self.q, &mut self.q_next);
+        self.t += dt;
+        Ok(record)
+    }
+
+    /// The controller part of a step at the current state, without integration: dynamics and
+    /// references, FO, MO; the wrenches and accelerations are then in [`Simulation::wrench`]
+    /// and [`Simulation::accel`]. Returns the timing and the FO and MO QP iterations.
+    pub fn control(&mut self, row: Row) -> Result<(StepTiming, usize, usize), ControlError> {
         let t0 = Instant::now();
         compute_all(&self.model, &mut self.data, &self.q, &self.qd);
         self.inputs.fill(&self.data, &self.q, &self.qd);
@@ -324,20 +344,7 @@ impl Simulation {
             fo_ns: (t2 - t1).as_nanos() as u64,
             mo_ns: (t3 - t2).as_nanos() as u64,
         };
-        let record = self.observe(timing, fo_it, mo_it);
-
-        // Semi-implicit Euler.
-        let dt = self.config.dt;
-        for i in 0..NV {
-            self.qdd[i] = self.accel[i];
-        }
-        self.qd.axpy(dt, &self.qdd, 1.0);
-        self.dq.copy_from(&self.qd);
-        self.dq *= dt;
-        integrate_into(&self.model, &self.q, &self.dq, &mut self.q_next);
-        std::mem::swap(&mut self.q, &mut self.q_next);
-        self.t += dt;
-        Ok(record)
+        Ok((timing, fo_it, mo_it))
     }
 
     fn observe(
