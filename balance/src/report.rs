@@ -96,7 +96,7 @@ pub fn table(results: &[RowResult], title: &str) -> String {
         let t = &r.timing;
         let _ = writeln!(
             s,
-            "{:<3} {:<18} {} {} {} {:>7.0}x | {:>7.2} {:>7.2} {:>9.2}",
+            "{:<3} {:<18} {} {} {} {:>7.1}x | {:>7.2} {:>7.2} {:>9.2}",
             r.row.number(),
             name(r.row),
             cell(&t.fo, p.fo, ns),
