@@ -22,10 +22,8 @@ pub(crate) fn cholesky(
     let p = &p[..n * n];
     let max_diag = max_diagonal(dim, p);
     let tol = pivot_tolerance * max_diag;
-    // Right-looking: every update is a row operation. For small n the rows are updated over
-    // their full length (twice the flops of the triangle, but fixed trip counts the compiler
-    // unrolls); what lands below the diagonal is never read.
-    let full = n <= FULL_ROW_LIMIT;
+    // Right-looking: every update is a contiguous row operation on the upper triangle; the
+    // part below the diagonal keeps P's entries and is never read.
     let u = &mut u[..n * n];
     u.copy_from_slice(p);
     for k in 0..n {
@@ -38,8 +36,7 @@ pub(crate) fn cholesky(
         }
         let d = sqrt(pivot);
         let inv = 1.0 / d;
-        let from = if full { 0 } else { k + 1 };
-        for v in &mut row_k[from..] {
+        for v in &mut row_k[k + 1..] {
             *v *= inv;
         }
         row_k[k] = d;
@@ -48,8 +45,7 @@ pub(crate) fn cholesky(
             let i = k + 1 + i;
             let f = row_k[i];
             if f != 0.0 {
-                let from = if full { 0 } else { i };
-                axpy(-f, &row_k[from..], &mut row_i[from..]);
+                axpy(-f, &row_k[i..], &mut row_i[i..]);
             }
         }
     }
@@ -60,18 +56,16 @@ pub(crate) fn cholesky(
 /// `X[i] = (e_i - sum_{m<i} U[m][i] X[m]) / U[i][i]`. `J0 J0' = P^-1`.
 pub(crate) fn invert_factor(dim: impl Dim, u: &[f64], j0: &mut [f64]) {
     let n = dim.get();
-    let full = n <= FULL_ROW_LIMIT;
     let j0 = &mut j0[..n * n];
     for i in 0..n {
         let (done, rest) = j0.split_at_mut(i * n);
         let xi = &mut rest[..n];
         xi.fill(0.0);
-        // X is lower triangular (row m is zero past m), so full-length rows are exact too.
+        // X is lower triangular: row m is zero past m.
         for m in 0..i {
             let f = u[m * n + i];
             if f != 0.0 {
-                let len = if full { n } else { m + 1 };
-                axpy(-f, &done[m * n..m * n + len], &mut xi[..len]);
+                axpy(-f, &done[m * n..m * n + m + 1], &mut xi[..m + 1]);
             }
         }
         let inv = 1.0 / u[i * n + i];
@@ -104,9 +98,6 @@ pub(crate) fn backward_solve(dim: impl Dim, u: &[f64], v: &mut [f64]) {
         v[i] = s / row[i];
     }
 }
-
-/// Up to this size the factorization works on whole rows (see `cholesky_inverse`).
-const FULL_ROW_LIMIT: usize = 40;
 
 /// `max_i |P_ii|`: the scale of `P` for pivot and proximal tolerances.
 pub(crate) fn max_diagonal(dim: impl Dim, p: &[f64]) -> f64 {
