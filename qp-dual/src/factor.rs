@@ -8,7 +8,9 @@
 use crate::linalg::{axpy, dot, hypot, sqrt, Dim};
 
 /// Cholesky `P + shift I = U'U` (reading the upper triangle of the row-major `p`) into the
-/// row-major upper triangle of `u`; below the diagonal `u` holds scratch.
+/// row-major upper triangle of `u`, **with the diagonal stored as its reciprocals** `1/U_ii`
+/// (the solves then multiply instead of dividing on their dependency chain); below the
+/// diagonal `u` holds scratch.
 ///
 /// Fails with `(pivot, value)` when a pivot is not positive relative to the largest diagonal.
 pub(crate) fn cholesky(
@@ -39,7 +41,7 @@ pub(crate) fn cholesky(
         for v in &mut row_k[k + 1..] {
             *v *= inv;
         }
-        row_k[k] = d;
+        row_k[k] = inv;
         let row_k = &*row_k;
         for (i, row_i) in rest.chunks_exact_mut(n).enumerate() {
             let i = k + 1 + i;
@@ -68,7 +70,7 @@ pub(crate) fn invert_factor(dim: impl Dim, u: &[f64], j0: &mut [f64]) {
                 axpy(-f, &done[m * n..m * n + m + 1], &mut xi[..m + 1]);
             }
         }
-        let inv = 1.0 / u[i * n + i];
+        let inv = u[i * n + i];
         for v in &mut xi[..i] {
             *v *= inv;
         }
@@ -81,7 +83,7 @@ pub(crate) fn forward_solve(dim: impl Dim, u: &[f64], v: &mut [f64]) {
     let n = dim.get();
     for m in 0..n {
         let row = &u[m * n..m * n + n];
-        let vm = v[m] / row[m];
+        let vm = v[m] * row[m];
         v[m] = vm;
         if vm != 0.0 {
             axpy(-vm, &row[m + 1..], &mut v[m + 1..n]);
@@ -95,7 +97,7 @@ pub(crate) fn backward_solve(dim: impl Dim, u: &[f64], v: &mut [f64]) {
     for i in (0..n).rev() {
         let row = &u[i * n..i * n + n];
         let s = v[i] - dot(&row[i + 1..], &v[i + 1..n]);
-        v[i] = s / row[i];
+        v[i] = s * row[i];
     }
 }
 

@@ -166,13 +166,15 @@ fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
     // one branch-free pass, then a search only if something is off.
     let scale = (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()));
     let tol = SYMMETRY_TOLERANCE * scale;
-    let mut worst = 0.0f64;
+    // Fast path: the sum of squared differences bounds the largest one.
+    let mut sum = 0.0f64;
     for i in 0..n {
         for j in 0..i {
-            worst = worst.max((p[i * n + j] - p[j * n + i]).abs());
+            let d = p[i * n + j] - p[j * n + i];
+            sum += d * d;
         }
     }
-    if worst <= tol {
+    if sum <= tol * tol {
         return Ok(());
     }
     for i in 0..n {
