@@ -12,14 +12,34 @@
 //!
 //! - [`FixedSolver`] is sized by const generics: no heap at all, `#![no_std]` without
 //!   dependencies but `libm`.
-//! - [`DynSolver`] (feature `alloc`) allocates one workspace for maximum sizes up front and
+//! - `DynSolver` (feature `alloc`) allocates one workspace for maximum sizes up front and
 //!   then solves any problem that fits without allocating.
 //!
-//! Both run the same algorithm ([`active_set`](crate) module docs describe it). A solve
-//! returns a [`Solution`] (x, multipliers in OSQP's sign convention, active set, objective,
-//! iterations) or a [`SolveError`] that says why not: infeasible (with the row at fault and a
-//! Farkas certificate), iteration cap, `P` not positive definite (which pivot), invalid input
-//! (which array and entry), or a failed final KKT check.
+//! Both run the same algorithm, written once over slices and a dimension type (a compile-time
+//! constant for the fixed-size solver). A solve returns a [`Solution`] (x, multipliers in
+//! OSQP's sign convention, active set, objective, iterations) or a [`SolveError`] that says why
+//! not: infeasible (with the row at fault and a Farkas certificate), iteration cap, `P` not
+//! positive definite (which pivot), invalid input (which array and entry), or a failed final
+//! KKT check. It never panics on input of the right dimensions, finite or not.
+//!
+//! ## The algorithm
+//!
+//! 1. Validate the data (NaN, infinities, `l > u`, symmetry of `P`, lengths), then factor
+//!    `P = U'U` (Cholesky). A semidefinite `P` switches to a proximal outer loop
+//!    ([`Settings::proximal`]); an indefinite one is [`SolveError::NotConvex`].
+//! 2. Equalities first, as one Householder QR of `U^-T A'`: the factor `R` of the active rows.
+//!    Dependent equalities are skipped and must hold (else infeasible, with the dependency as
+//!    certificate); for equality-only problems this is the whole solve.
+//! 3. Optional warm start: given rows are added, dependent ones skipped, and rows with negative
+//!    multipliers dropped, so any start gives the cold answer.
+//! 4. The Goldfarb-Idnani loop: the most violated row side (scaled by its norm, each tested
+//!    against its own tolerance) enters; full and partial steps; a blocking row is dropped,
+//!    `R` and `J` (`J J' = P^-1`, `J' N = [R; 0]`) kept up to date with Givens rotations. One
+//!    notion of "dependent" serves both the step and the add, and every add and drop counts
+//!    toward the iteration cap.
+//! 5. Multipliers to the output convention, the objective, and a KKT check at the stated
+//!    tolerances ([`Settings::primal_tolerance`], [`Settings::kkt_tolerance`]); a failure is
+//!    [`SolveError::Inaccurate`], never "optimal".
 //!
 //! ```
 //! use qp_dual::{FixedProblem, FixedSolver, SolveError, Constraint};
