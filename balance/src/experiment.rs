@@ -249,7 +249,7 @@ impl Simulation {
         let qd = DVector::zeros(model.nv());
         let mut data = Data::new(model);
         compute_all(model, &mut data, &q, &qd);
-        let mut inputs = Inputs::default();
+        let mut inputs = Inputs::for_model(model);
         inputs.fill(&data, &q, &qd);
         let g = model.gravity().norm();
         let reference = Reference::new(&data, &inputs, config.gains, config.motion, g);

@@ -52,6 +52,7 @@ pub use mo_qp::MoQp;
 pub use nonseq::NonSequential;
 
 use crate::dynamics::Data;
+use crate::model::{FrameId, Model};
 use core::fmt;
 use nalgebra::{DVector, SMatrix, SVector, Vector6};
 use qp_dual::{FixedProblem, SolveError};
@@ -91,6 +92,10 @@ pub struct Inputs {
     pub qd: SVector<f64, NV>,
     /// The joint angles.
     pub theta: SVector<f64, NJ>,
+    /// Which columns the feet's and hands' Jacobians can touch ([`ChainLayout::of`] the
+    /// model), for the controllers' structured products; `None` (the default) makes them use
+    /// dense products. Must describe the model `fill` is given data of.
+    pub layout: Option<ChainLayout>,
 }
 
 impl Default for Inputs {
@@ -107,11 +112,20 @@ impl Default for Inputs {
             jdot_hands: SVector::zeros(),
             qd: SVector::zeros(),
             theta: SVector::zeros(),
+            layout: None,
         }
     }
 }
 
 impl Inputs {
+    /// Zeroed inputs with the [`ChainLayout`] of `model` (when it has one).
+    pub fn for_model(model: &Model) -> Self {
+        Inputs {
+            layout: ChainLayout::of(model),
+            ..Inputs::default()
+        }
+    }
+
     /// Copies what the controllers need from `data` (after [`crate::compute_all`] at `q`,
     /// `qd`). Allocates nothing.
     ///
@@ -143,6 +157,76 @@ impl Inputs {
         self.j_c.copy_from(&self.j_feet.fixed_view::<NF, NJ>(0, 6));
         self.qd.copy_from(qd);
         self.theta.copy_from(&q.rows(7, NJ));
+    }
+}
+
+/// The column structure of the paper's robot: each foot's Jacobian touches only the base
+/// columns and the 6 (contiguous) columns of its leg, each hand's only the base and the 4 of
+/// its arm, and the four chains are disjoint. Entries outside these blocks are exactly zero
+/// (the Jacobians are written on the supporting joints only), so products over the blocks are
+/// the dense products with the zero terms left out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ChainLayout {
+    /// First velocity column of each leg (right, left).
+    pub legs: [usize; 2],
+    /// First velocity column of each arm (right, left).
+    pub arms: [usize; 2],
+}
+
+impl ChainLayout {
+    /// Joints of a leg.
+    pub const LEG: usize = 6;
+    /// Joints of an arm.
+    pub const ARM: usize = 4;
+
+    /// The layout of `model` if it has this structure (26 velocities; 2 feet on disjoint
+    /// 6-joint chains and 2 hands on disjoint 4-joint chains from the base), else `None`.
+    pub fn of(model: &Model) -> Option<ChainLayout> {
+        if model.nv() != NV || model.feet().len() != 2 || model.hands().len() != 2 {
+            return None;
+        }
+        let bodies = model.bodies();
+        // The velocity columns of the joints supporting a frame: 5 + body index.
+        let chain = |id: FrameId, len: usize| -> Option<usize> {
+            let mut cols = [0usize; NV];
+            let mut n = 0;
+            let mut b = model.frame(id).body();
+            while b != 0 {
+                if n == len {
+                    return None;
+                }
+                cols[n] = 5 + b;
+                n += 1;
+                b = bodies[b].parent()?;
+            }
+            let cols = &mut cols[..n];
+            cols.sort_unstable();
+            let contiguous = n == len && cols.windows(2).all(|w| w[1] == w[0] + 1);
+            contiguous.then_some(cols[0])
+        };
+        let legs = [
+            chain(model.feet()[0], Self::LEG)?,
+            chain(model.feet()[1], Self::LEG)?,
+        ];
+        let arms = [
+            chain(model.hands()[0], Self::ARM)?,
+            chain(model.hands()[1], Self::ARM)?,
+        ];
+        let mut used = [false; NV];
+        for (start, len) in [
+            (legs[0], Self::LEG),
+            (legs[1], Self::LEG),
+            (arms[0], Self::ARM),
+            (arms[1], Self::ARM),
+        ] {
+            for c in start..start + len {
+                if used[c] {
+                    return None;
+                }
+                used[c] = true;
+            }
+        }
+        Some(ChainLayout { legs, arms })
     }
 }
 
