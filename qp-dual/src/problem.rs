@@ -174,7 +174,9 @@ fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
             sum += d * d;
         }
     }
-    if sum <= tol * tol {
+    // Only while tol^2 neither underflows nor overflows: else the squares can hide a
+    // difference (1e-300 squares to 0, 1e300 to inf = tol^2).
+    if (tol * tol).is_normal() && sum <= tol * tol {
         return Ok(());
     }
     for i in 0..n {

@@ -1,0 +1,489 @@
+//! Independent re-checks of what a solve claims, written from the documented conventions
+//! (qp-dual's `Settings`, `SolveError::Infeasible`, `Solution`), not from the solver's code.
+//!
+//! Each check returns `Err(description)` when the claim is false; the fuzz targets panic
+//! with it, so libFuzzer records the input.
+
+use qp_dual::{Constraint, Problem, Settings, Solution, SolveError, INFINITY_BOUND};
+
+/// How much looser than the solver's own final check these checks are.
+pub const SLACK: f64 = 10.0;
+
+/// The documented iteration cap.
+pub fn iteration_cap(settings: &Settings, prob: &Problem) -> usize {
+    settings
+        .max_iterations
+        .unwrap_or(10 * (prob.me() + prob.mi() + 2 * prob.n) + 100)
+}
+
+fn has_lower(v: f64) -> bool {
+    v > -INFINITY_BOUND
+}
+fn has_upper(v: f64) -> bool {
+    v < INFINITY_BOUND
+}
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
+    &m[i * n..(i + 1) * n]
+}
+
+/// Whether the data is valid input, by the rules of `Problem::validate` (lengths assumed
+/// right): `Some(reason)` when it is not.
+pub fn invalid_reason(prob: &Problem, warm: &[Constraint]) -> Option<String> {
+    let n = prob.n;
+    if let Some(i) = prob.p.iter().position(|v| !v.is_finite()) {
+        return Some(format!("P[{i}] not finite"));
+    }
+    let diag = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
+    let tol = qp_dual::SYMMETRY_TOLERANCE * diag;
+    for i in 0..n {
+        for j in 0..i {
+            if (prob.p[i * n + j] - prob.p[j * n + i]).abs() > tol {
+                return Some(format!("P not symmetric at ({i}, {j})"));
+            }
+        }
+    }
+    for (name, v) in [("q", prob.q), ("A", prob.a), ("b", prob.b), ("C", prob.c)] {
+        if let Some(i) = v.iter().position(|v| !v.is_finite()) {
+            return Some(format!("{name}[{i}] not finite"));
+        }
+    }
+    for (name, lo, hi) in [("l/u", prob.l, prob.u), ("lb/ub", prob.lb, prob.ub)] {
+        for (i, (&l, &u)) in lo.iter().zip(hi).enumerate() {
+            if l.is_nan() || u.is_nan() || l >= INFINITY_BOUND || u <= -INFINITY_BOUND || l > u {
+                return Some(format!("{name}[{i}] = ({l}, {u})"));
+            }
+        }
+    }
+    for (k, c) in warm.iter().enumerate() {
+        let ok = match *c {
+            Constraint::Equality(i) => i < prob.me(),
+            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => i < prob.mi(),
+            Constraint::BoundLower(j) | Constraint::BoundUpper(j) => j < n,
+        };
+        if !ok {
+            return Some(format!("warm-start entry {k} ({c:?}) names no row"));
+        }
+    }
+    None
+}
+
+/// The row value, the side and the row norm of one side of one row.
+fn side_of(prob: &Problem, x: &[f64], c: Constraint) -> (f64, f64, f64) {
+    let n = prob.n;
+    match c {
+        Constraint::Equality(i) => {
+            let r = row(prob.a, n, i);
+            (dot(r, x), prob.b[i], norm(r))
+        }
+        Constraint::IneqLower(i) => {
+            let r = row(prob.c, n, i);
+            (dot(r, x), prob.l[i], norm(r))
+        }
+        Constraint::IneqUpper(i) => {
+            let r = row(prob.c, n, i);
+            (dot(r, x), prob.u[i], norm(r))
+        }
+        Constraint::BoundLower(j) => (x[j], prob.lb[j], 1.0),
+        Constraint::BoundUpper(j) => (x[j], prob.ub[j], 1.0),
+    }
+}
+
+/// Optimality, as `Settings` documents it, `SLACK` times looser: stationarity relative to
+/// the largest sum of absolute terms, every row side within `primal_tolerance * (|side| +
+/// |row| |x|)`; and what `Solution` documents: multipliers of the right sign, nonzero only on
+/// the listed active rows, the listed rows at their sides, at most `n` of them, no
+/// duplicates; a finite `x` and the objective `1/2 x'Px + q'x`.
+pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
+    let n = prob.n;
+    let x = sol.x;
+    if x.len() != n
+        || sol.y_eq.len() != prob.me()
+        || sol.y_ineq.len() != prob.mi()
+        || sol.y_bounds.len() != n
+    {
+        return Err("solution arrays of the wrong length".into());
+    }
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Err(format!("{NOT_FINITE}x[{i}] = {} is not finite", x[i]));
+    }
+    for (name, y) in [
+        ("y_eq", sol.y_eq),
+        ("y_ineq", sol.y_ineq),
+        ("y_bounds", sol.y_bounds),
+    ] {
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(format!("{NOT_FINITE}{name}[{i}] = {} is not finite", y[i]));
+        }
+    }
+
+    // Stationarity.
+    let mut res = vec![0.0; n];
+    let mut abs = vec![0.0; n];
+    let mut objective = 0.0;
+    let mut objective_abs = 0.0;
+    for i in 0..n {
+        let mut px = 0.0;
+        for j in 0..n {
+            let t = prob.p[i * n + j] * x[j];
+            px += t;
+            abs[i] += t.abs();
+        }
+        res[i] = px + prob.q[i];
+        abs[i] += prob.q[i].abs();
+        objective += x[i] * (0.5 * px + prob.q[i]);
+        objective_abs += (x[i] * 0.5 * px).abs() + (x[i] * prob.q[i]).abs();
+    }
+    let mut add = |m: &[f64], y: &[f64]| {
+        for (k, &yk) in y.iter().enumerate() {
+            if yk != 0.0 {
+                for i in 0..n {
+                    res[i] += m[k * n + i] * yk;
+                    abs[i] += (m[k * n + i] * yk).abs();
+                }
+            }
+        }
+    };
+    add(prob.a, sol.y_eq);
+    add(prob.c, sol.y_ineq);
+    for i in 0..n {
+        res[i] += sol.y_bounds[i];
+        abs[i] += sol.y_bounds[i].abs();
+    }
+    let r = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = abs.iter().fold(0.0f64, |m, v| m.max(*v));
+    let stat = if r == 0.0 { 0.0 } else { r / scale };
+    let stat_tol = SLACK * settings.kkt_tolerance;
+    if !(stat <= stat_tol) {
+        return Err(format!(
+            "stationarity residual {stat:e} > {stat_tol:e} (|res| {r:e}, scale {scale:e})"
+        ));
+    }
+
+    // Objective.
+    // An objective that overflows (x near 1e308) must overflow the same way.
+    let same = if objective.is_finite() {
+        (sol.objective - objective).abs() <= 1e-9 * objective_abs + 1e-300
+    } else {
+        sol.objective == objective || (sol.objective.is_nan() && objective.is_nan())
+    };
+    if !same {
+        return Err(format!(
+            "objective {} but 1/2 x'Px + q'x = {objective} (terms {objective_abs:e})",
+            sol.objective
+        ));
+    }
+
+    // Primal feasibility, side by side.
+    let xn = norm(x);
+    let ptol = SLACK * settings.primal_tolerance;
+    let violated = |viol: f64, side: f64, rn: f64| viol > ptol * (side.abs() + rn * xn);
+    for i in 0..prob.me() {
+        let (v, s, rn) = side_of(prob, x, Constraint::Equality(i));
+        if violated((v - s).abs(), s, rn) {
+            return Err(format!("equality {i}: A x = {v:e}, b = {s:e}"));
+        }
+    }
+    for i in 0..prob.mi() {
+        let (v, _, rn) = side_of(prob, x, Constraint::IneqLower(i));
+        let (lo, hi) = (prob.l[i], prob.u[i]);
+        if has_lower(lo) && violated(lo - v, lo, rn) {
+            return Err(format!("inequality {i}: C x = {v:e} < l = {lo:e}"));
+        }
+        if has_upper(hi) && violated(v - hi, hi, rn) {
+            return Err(format!("inequality {i}: C x = {v:e} > u = {hi:e}"));
+        }
+    }
+    for j in 0..prob.lb.len() {
+        let (lo, hi) = (prob.lb[j], prob.ub[j]);
+        if has_lower(lo) && violated(lo - x[j], lo, 1.0) {
+            return Err(format!("bound {j}: x = {:e} < lb = {lo:e}", x[j]));
+        }
+        if has_upper(hi) && violated(x[j] - hi, hi, 1.0) {
+            return Err(format!("bound {j}: x = {:e} > ub = {hi:e}", x[j]));
+        }
+    }
+
+    // The active set: at most n rows, no duplicates, each at its side, with a multiplier of
+    // the right sign; rows not listed carry no multiplier.
+    if sol.active_set.len() > n {
+        return Err(format!(
+            "{} active rows for {n} variables",
+            sol.active_set.len()
+        ));
+    }
+    // Complementarity is judged with the size of x the data implies (|q| / |P|) added to
+    // |x|, as a row through x = 0 is only as exact as the cancellation that put x there.
+    let pmax = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let xn_data = xn + if pmax > 0.0 { qmax / pmax } else { 0.0 };
+    let mut listed_eq = vec![false; prob.me()];
+    let mut listed_ineq = vec![false; prob.mi()];
+    let mut listed_bound = vec![false; n];
+    for (k, &c) in sol.active_set.iter().enumerate() {
+        if sol.active_set[..k].contains(&c) {
+            return Err(format!("{c:?} listed twice in the active set"));
+        }
+        let (slot, y, rn) = match c {
+            Constraint::Equality(i) => (&mut listed_eq[i], 0.0, 0.0),
+            Constraint::IneqLower(i) => {
+                (&mut listed_ineq[i], -sol.y_ineq[i], norm(row(prob.c, n, i)))
+            }
+            Constraint::IneqUpper(i) => {
+                (&mut listed_ineq[i], sol.y_ineq[i], norm(row(prob.c, n, i)))
+            }
+            Constraint::BoundLower(j) => (&mut listed_bound[j], -sol.y_bounds[j], 1.0),
+            Constraint::BoundUpper(j) => (&mut listed_bound[j], sol.y_bounds[j], 1.0),
+        };
+        if *slot {
+            return Err(format!("both sides of the row of {c:?} are active"));
+        }
+        *slot = true;
+        if c.is_equality() {
+            continue;
+        }
+        // A wrong-sign multiplier moves stationarity by |y| |row|: judge it on that scale.
+        if y * rn < -stat_tol * scale {
+            return Err(format!(
+                "{c:?} is active with a multiplier of the wrong sign ({y:e})"
+            ));
+        }
+        let (v, s, _) = side_of(prob, x, c);
+        let at_side = if matches!(c, Constraint::BoundLower(_) | Constraint::BoundUpper(_)) {
+            // An active bound holds exactly (Solution's docs).
+            v == s
+        } else {
+            (v - s).abs() <= 1e3 * ptol * (s.abs() + rn * xn_data)
+        };
+        if !at_side {
+            return Err(format!(
+                "{c:?} is listed active but its row is {v:e}, its side {s:e}"
+            ));
+        }
+    }
+    let unlisted = |listed: &[bool], y: &[f64], name: &str| -> Result<(), String> {
+        for (i, (&l, &v)) in listed.iter().zip(y).enumerate() {
+            if !l && v != 0.0 {
+                return Err(format!(
+                    "{name}[{i}] = {v:e} but the row is not in the active set"
+                ));
+            }
+        }
+        Ok(())
+    };
+    unlisted(&listed_ineq, sol.y_ineq, "y_ineq")?;
+    unlisted(&listed_bound, sol.y_bounds, "y_bounds")?;
+    // A skipped (dependent) equality is not listed and carries no multiplier.
+    unlisted(&listed_eq, sol.y_eq, "y_eq")?;
+    Ok(())
+}
+
+/// The Farkas certificate `SolveError::Infeasible` documents: `A'y_eq + C'y_ineq + y_bounds
+/// = 0` (relative to the sum of absolute terms, `1e-6`) and `b'y_eq + sum(u y : y > 0) +
+/// sum(l y : y < 0) + (bounds)` negative beyond rounding, no weight on an absent side.
+pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
+    let n = prob.n;
+    for (name, y) in [
+        ("y_eq", sol.y_eq),
+        ("y_ineq", sol.y_ineq),
+        ("y_bounds", sol.y_bounds),
+    ] {
+        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "{OVERFLOW_CERTIFICATE}certificate {name}[{i}] = {} is not finite",
+                y[i]
+            ));
+        }
+    }
+    let mut res = vec![0.0; n];
+    let mut abs = vec![0.0; n];
+    let mut add = |m: &[f64], y: &[f64]| {
+        for (k, &yk) in y.iter().enumerate() {
+            for i in 0..n {
+                res[i] += m[k * n + i] * yk;
+                abs[i] += (m[k * n + i] * yk).abs();
+            }
+        }
+    };
+    add(prob.a, sol.y_eq);
+    add(prob.c, sol.y_ineq);
+    for i in 0..n {
+        res[i] += sol.y_bounds[i];
+        abs[i] += sol.y_bounds[i].abs();
+    }
+    let scale = abs.iter().fold(0.0f64, |m, v| m.max(*v));
+    let resid = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(resid <= 1e-6 * scale) {
+        return Err(format!(
+            "{OVERFLOW_CERTIFICATE}certificate: A'y + C'y + y_b = {resid:e} (terms {scale:e})"
+        ));
+    }
+    let mut support = 0.0;
+    let mut support_abs = 0.0;
+    for (k, &y) in sol.y_eq.iter().enumerate() {
+        support += prob.b[k] * y;
+        support_abs += (prob.b[k] * y).abs();
+    }
+    let mut side = |what: &str, k: usize, y: f64, lo: f64, hi: f64| -> Result<(), String> {
+        let s = if y > 0.0 {
+            if !has_upper(hi) {
+                return Err(format!(
+                    "certificate: weight {y:e} on the absent upper side of {what} {k}"
+                ));
+            }
+            hi
+        } else if y < 0.0 {
+            if !has_lower(lo) {
+                return Err(format!(
+                    "certificate: weight {y:e} on the absent lower side of {what} {k}"
+                ));
+            }
+            lo
+        } else {
+            return Ok(());
+        };
+        support += s * y;
+        support_abs += (s * y).abs();
+        Ok(())
+    };
+    for (k, &y) in sol.y_ineq.iter().enumerate() {
+        side("inequality", k, y, prob.l[k], prob.u[k])?;
+    }
+    for (j, &y) in sol.y_bounds.iter().enumerate() {
+        if y != 0.0 {
+            if prob.lb.is_empty() {
+                return Err(format!(
+                    "certificate: weight {y:e} on bound {j} of a problem without bounds"
+                ));
+            }
+            side("bound", j, y, prob.lb[j], prob.ub[j])?;
+        }
+    }
+    if !(support < 0.0) || -support < 1e-12 * support_abs {
+        return Err(format!(
+            "{ROUNDING_CERTIFICATE}certificate: support value {support:e} is not negative beyond rounding ({support_abs:e})"
+        ));
+    }
+    Ok(())
+}
+
+/// Prefix of the message of a certificate whose support value is at rounding level
+/// (known defect D2, README.md).
+pub const ROUNDING_CERTIFICATE: &str = "D2: ";
+
+/// Prefix of the message of a certificate whose `A'y + C'y + y_b` is not zero (known
+/// defect D3 when the data spans more than 1e200 in magnitude, README.md).
+pub const OVERFLOW_CERTIFICATE: &str = "D3: ";
+
+/// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`.
+pub fn magnitude_span(prob: &Problem) -> f64 {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for &v in prob.p.iter().chain(prob.q).chain(prob.a).chain(prob.c) {
+        let a = v.abs();
+        if a > 0.0 {
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+    }
+    if hi > 0.0 {
+        hi / lo
+    } else {
+        1.0
+    }
+}
+
+/// Prefix of the message of an iteration count above the documented cap (known defect D5
+/// while within the proximal loop's 500 outer steps, README.md).
+pub const CAP_EXCEEDED: &str = "D5: ";
+
+/// Prefix of the message of an Optimal with a NaN or infinite entry (known defect D6 when
+/// the data's magnitudes span more than 1e200, README.md).
+pub const NOT_FINITE: &str = "D6: ";
+
+/// The kind of outcome, for comparing front-ends.
+pub fn kind(r: &Result<(), SolveError>) -> &'static str {
+    match r {
+        Ok(()) => "optimal",
+        Err(SolveError::Infeasible { .. }) => "infeasible",
+        Err(SolveError::MaxIterations { .. }) => "max_iterations",
+        Err(SolveError::NotConvex { .. }) => "not_convex",
+        Err(SolveError::InvalidInput(_)) => "invalid_input",
+        Err(SolveError::Inaccurate { .. }) => "inaccurate",
+    }
+}
+
+/// Everything a solve's outcome must satisfy, whatever it is. `solution` is the solver's
+/// `solution()` after the solve.
+pub fn check_outcome(
+    prob: &Problem,
+    warm: &[Constraint],
+    result: &Result<(), SolveError>,
+    solution: &Solution,
+    settings: &Settings,
+) -> Result<(), String> {
+    let invalid = invalid_reason(prob, warm);
+    match (result, &invalid) {
+        (Err(SolveError::InvalidInput(_)), Some(_)) => return Ok(()),
+        (Err(SolveError::InvalidInput(e)), None) => {
+            return Err(format!("valid input reported invalid: {e}"))
+        }
+        (_, Some(why)) => {
+            return Err(format!(
+                "invalid input ({why}) not reported: {}",
+                kind(result)
+            ))
+        }
+        (_, None) => {}
+    }
+    let cap = iteration_cap(settings, prob);
+    if solution.iterations > cap {
+        return Err(format!(
+            "{CAP_EXCEEDED}{} iterations > the cap {cap}",
+            solution.iterations
+        ));
+    }
+    match result {
+        Ok(()) => check_optimal(prob, solution, settings),
+        Err(SolveError::Infeasible { .. }) => check_certificate(prob, solution),
+        Err(SolveError::MaxIterations { iterations }) => {
+            if *iterations > cap {
+                Err(format!(
+                    "{CAP_EXCEEDED}MaxIterations {{ {iterations} }} > the cap {cap}"
+                ))
+            } else {
+                Ok(())
+            }
+        }
+        Err(SolveError::NotConvex { pivot, .. }) if *pivot >= prob.n.max(1) => {
+            Err(format!("NotConvex names pivot {pivot} of {}", prob.n))
+        }
+        Err(_) => Ok(()),
+    }
+}
+
+/// Two solves of the same data by the two front-ends: the same kind of outcome, and the
+/// same `x` when optimal.
+pub fn check_agree(
+    r1: &Result<(), SolveError>,
+    x1: &[f64],
+    r2: &Result<(), SolveError>,
+    x2: &[f64],
+) -> Result<(), String> {
+    if kind(r1) != kind(r2) {
+        return Err(format!("front-ends disagree: {r1:?} vs {r2:?}"));
+    }
+    if r1.is_ok() {
+        let xmax = x1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, (a, b)) in x1.iter().zip(x2).enumerate() {
+            if !((a - b).abs() <= 1e-9 * xmax) {
+                return Err(format!("front-ends disagree on x[{i}]: {a:e} vs {b:e}"));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,753 @@
+//! Adversarial data with a stated expected status each (edge.rs has the first round: nearly
+//! dependent row at 1e-12, duplicates, zero rows, a 1e-20 Hessian, every row active, more
+//! active rows than variables, empty problems). Here: condition numbers to 1e10, data scaled
+//! by 1e-8 and 1e8, nearly parallel rows at 1e-6, 1e-9 and 1e-12, exact duplicates in mixed
+//! forms, zero rows in both parts with feasible and infeasible sides, and warm-start lists
+//! with more rows than variables. Every Optimal is KKT-checked, every Infeasible
+//! certificate-checked.
+#![cfg(feature = "alloc")]
+
+mod common;
+
+use common::{check_certificate, check_kkt, random_problem, Owned, Rng, Shape};
+use qp_dual::{
+    Constraint, DynSolver, FixedProblem, FixedSolver, InitialActiveSet, SolveError, WarmStart,
+};
+
+const INF: f64 = f64::INFINITY;
+
+fn eye(n: usize, s: f64) -> Vec<f64> {
+    let mut p = vec![0.0; n * n];
+    for i in 0..n {
+        p[i * n + i] = s;
+    }
+    p
+}
+
+fn solver_for(o: &Owned) -> DynSolver {
+    DynSolver::new(o.n, o.b.len(), o.l.len())
+}
+
+/// Solves and asserts Optimal with KKT at `tol`; returns x and the multipliers.
+fn optimal(o: &Owned, tol: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mut s = solver_for(o);
+    let sol = match s.solve(&o.view()) {
+        Ok(sol) => sol,
+        Err(e) => panic!("expected optimal, got {e:?}"),
+    };
+    check_kkt(&o.view(), &sol, tol).unwrap();
+    (
+        sol.x.to_vec(),
+        sol.y_eq.to_vec(),
+        sol.y_ineq.to_vec(),
+        sol.y_bounds.to_vec(),
+    )
+}
+
+/// Solves and asserts Infeasible (at `row` when given) with a valid certificate.
+fn infeasible(o: &Owned, row: Option<Constraint>) {
+    let mut s = solver_for(o);
+    let r = s.solve(&o.view()).map(|_| ());
+    match (r, row) {
+        (Err(SolveError::Infeasible { row: got }), Some(want)) => assert_eq!(got, want),
+        (Err(SolveError::Infeasible { .. }), None) => {}
+        (other, _) => panic!("expected infeasible, got {other:?}"),
+    }
+    check_certificate(&o.view(), &s.solution()).unwrap();
+}
+
+fn close(a: &[f64], b: &[f64], rel: f64) -> bool {
+    let scale = b.iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= rel * scale)
+}
+
+// ---------------------------------------------------------------------------------------
+// Conditioning
+// ---------------------------------------------------------------------------------------
+
+/// Random feasible problems (equalities, two-sided rows, bounds) with `cond(P)` from 1e2 to
+/// 1e10. Expected: up to 1e6, Optimal with KKT at 1e-8 for every one; at 1e8 and 1e10,
+/// Optimal (KKT at 1e-8) or `Inaccurate` (the final check caught the rounding) — never
+/// another status, and most of them Optimal.
+#[test]
+fn condition_numbers_to_1e10() {
+    for (k, &cond) in [1e2, 1e4, 1e6, 1e8, 1e10].iter().enumerate() {
+        let mut inaccurate = 0;
+        for seed in 0..20u64 {
+            let mut rng = Rng(1000 * k as u64 + seed);
+            let (o, _) = random_problem(
+                &mut rng,
+                Shape {
+                    n: 8,
+                    me: 2,
+                    mi: 10,
+                    bounds: true,
+                    cond,
+                },
+            );
+            let mut s = solver_for(&o);
+            match s.solve(&o.view()) {
+                Ok(sol) => check_kkt(&o.view(), &sol, 1e-8)
+                    .unwrap_or_else(|e| panic!("cond {cond:e} seed {seed}: {e}")),
+                Err(SolveError::Inaccurate { .. }) if cond > 1e6 => inaccurate += 1,
+                Err(e) => panic!("cond {cond:e} seed {seed}: {e:?}"),
+            }
+        }
+        eprintln!("cond {cond:e}: {inaccurate} of 20 inaccurate");
+        assert!(
+            inaccurate <= 10,
+            "cond {cond:e}: {inaccurate} of 20 inaccurate"
+        );
+    }
+}
+
+/// `P = diag(1, 1e10)`, a row coupling both variables, and bounds: the answer is known in
+/// closed form. Expected: Optimal, x to 1e-9.
+#[test]
+fn diagonal_hessian_with_condition_1e10() {
+    // min 1/2 (x0^2 + 1e10 x1^2) - x0 - 1e10 x1  s.t.  x0 + x1 <= 1.
+    // Unconstrained (1, 1); on the row, x0 = 1 - x1 and 1e10 (x1 - 1) = (x0 - 1) = -x1, so
+    // x1 = 1e10 / (1e10 + 1), x0 = 1 / (1e10 + 1).
+    let o = Owned {
+        n: 2,
+        p: vec![1.0, 0.0, 0.0, 1e10],
+        q: vec![-1.0, -1e10],
+        c: vec![1.0, 1.0],
+        l: vec![-INF],
+        u: vec![1.0],
+        ..Owned::default()
+    };
+    let (x, _, y, _) = optimal(&o, 1e-9);
+    let x1 = 1e10 / (1e10 + 1.0);
+    assert!((x[1] - x1).abs() < 1e-12, "{x:?}");
+    assert!((x[0] - (1.0 - x1)).abs() < 1e-9, "{x:?}");
+    assert!(y[0] > 0.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Scaling
+// ---------------------------------------------------------------------------------------
+
+fn base_problem(seed: u64) -> Owned {
+    let mut rng = Rng(seed);
+    random_problem(
+        &mut rng,
+        Shape {
+            n: 6,
+            me: 2,
+            mi: 8,
+            bounds: true,
+            cond: 10.0,
+        },
+    )
+    .0
+}
+
+/// Every array times `s`: the same x and the same multipliers (the KKT conditions are
+/// homogeneous in the data). Expected: Optimal at both scales 1e-8 and 1e8, x to 1e-9.
+#[test]
+fn all_data_scaled_gives_the_same_answer() {
+    for seed in 0..20u64 {
+        let o = base_problem(seed);
+        let (x, y_eq, y_in, y_b) = optimal(&o, 1e-9);
+        for s in [1e-8, 1e8] {
+            let mut t = o.clone();
+            for v in
+                t.p.iter_mut()
+                    .chain(t.q.iter_mut())
+                    .chain(t.a.iter_mut())
+                    .chain(t.b.iter_mut())
+                    .chain(t.c.iter_mut())
+                    .chain(t.l.iter_mut())
+                    .chain(t.u.iter_mut())
+            {
+                *v *= s;
+            }
+            // Bounds are on x itself: unchanged.
+            let (xs, ye, yi, yb) = optimal(&t, 1e-9);
+            assert!(close(&xs, &x, 1e-9), "seed {seed} s {s:e}: {xs:?} vs {x:?}");
+            assert!(close(&ye, &y_eq, 1e-7), "seed {seed} s {s:e}");
+            assert!(close(&yi, &y_in, 1e-7), "seed {seed} s {s:e}");
+            // Bound multipliers are gradients of the objective: they scale with it.
+            let yb_s: Vec<f64> = y_b.iter().map(|v| v * s).collect();
+            assert!(close(&yb, &yb_s, 1e-7), "seed {seed} s {s:e}");
+        }
+    }
+}
+
+/// The objective times `s` (P, q): the same x, multipliers times `s`. Rows times `1/s`:
+/// the same x, multipliers times `s` again (so that `A'y` is unchanged). Expected: Optimal.
+#[test]
+fn objective_and_rows_scaled_separately() {
+    for seed in 20..40u64 {
+        let o = base_problem(seed);
+        let (x, y_eq, y_in, _) = optimal(&o, 1e-9);
+        for s in [1e-8, 1e8] {
+            let mut t = o.clone();
+            t.p.iter_mut().chain(t.q.iter_mut()).for_each(|v| *v *= s);
+            let (xs, ye, yi, _) = optimal(&t, 1e-9);
+            assert!(close(&xs, &x, 1e-9), "seed {seed} objective x {s:e}");
+            let want: Vec<f64> = y_eq.iter().map(|v| v * s).collect();
+            assert!(close(&ye, &want, 1e-7), "seed {seed}");
+            let want: Vec<f64> = y_in.iter().map(|v| v * s).collect();
+            assert!(close(&yi, &want, 1e-7), "seed {seed}");
+
+            let mut t = o.clone();
+            t.a.iter_mut()
+                .chain(t.b.iter_mut())
+                .chain(t.c.iter_mut())
+                .chain(t.l.iter_mut())
+                .chain(t.u.iter_mut())
+                .for_each(|v| *v /= s);
+            let (xs, ye, yi, _) = optimal(&t, 1e-9);
+            assert!(close(&xs, &x, 1e-9), "seed {seed} rows / {s:e}");
+            let want: Vec<f64> = y_eq.iter().map(|v| v * s).collect();
+            assert!(close(&ye, &want, 1e-7), "seed {seed}");
+            let want: Vec<f64> = y_in.iter().map(|v| v * s).collect();
+            assert!(close(&yi, &want, 1e-7), "seed {seed}");
+        }
+    }
+}
+
+/// Variables scaled, `x = s z`: `P_z = s^2 P`, `q_z = s q`, `A_z = s A`, `C_z = s C`,
+/// bounds `/ s`. Expected: Optimal with `z = x / s`, to 1e-8 relative.
+#[test]
+fn variables_scaled_give_the_scaled_answer() {
+    for seed in 40..60u64 {
+        let o = base_problem(seed);
+        let (x, ..) = optimal(&o, 1e-9);
+        for s in [1e-8, 1e8] {
+            let mut t = o.clone();
+            t.p.iter_mut().for_each(|v| *v *= s * s);
+            t.q.iter_mut()
+                .chain(t.a.iter_mut())
+                .chain(t.c.iter_mut())
+                .for_each(|v| *v *= s);
+            t.lb.iter_mut().chain(t.ub.iter_mut()).for_each(|v| *v /= s);
+            let (z, ..) = optimal(&t, 1e-9);
+            let xz: Vec<f64> = z.iter().map(|v| v * s).collect();
+            assert!(close(&xz, &x, 1e-8), "seed {seed} s {s:e}: {xz:?} vs {x:?}");
+        }
+    }
+}
+
+/// A problem whose only feasible point is tiny next to the unconstrained minimum, at scale
+/// 1e-8: `P = 1e-8 I`, `q = 1e-8 (1, 1)` (unconstrained minimum (-1, -1)), the row
+/// `1e-8 (x0 + x1) = 2e-16` and bounds `lb = ub = (1e-8, 1e-8)`. `x = (1e-8, 1e-8)`
+/// satisfies everything exactly. Expected: Optimal at x. Got (defect D2 in fuzz/README.md):
+/// `Infeasible { row: BoundUpper(1) }` whose certificate has a support value at rounding
+/// level (x = 1e-8 + 5e-16 after the row: the step `x += t z` from (-1, -1) cancels).
+#[test]
+#[ignore = "defect D2 (fuzz/README.md): reported to the solver owner, not fixed yet"]
+fn tiny_feasible_point_far_from_the_unconstrained_minimum() {
+    let s = 1e-8;
+    let o = Owned {
+        n: 2,
+        p: eye(2, s),
+        q: vec![s, s],
+        c: vec![s, s],
+        l: vec![2.0 * s * s],
+        u: vec![2.0 * s * s],
+        lb: vec![s, s],
+        ub: vec![s, s],
+        ..Owned::default()
+    };
+    let (x, ..) = optimal(&o, 1e-9);
+    assert_eq!(x, [s, s]);
+}
+
+/// The same at scale 1: Optimal.
+#[test]
+fn tiny_feasible_point_at_scale_one() {
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![1.0, 1.0],
+        c: vec![1.0, 1.0],
+        l: vec![2e-8],
+        u: vec![2e-8],
+        lb: vec![1e-8, 1e-8],
+        ub: vec![1e-8, 1e-8],
+        ..Owned::default()
+    };
+    let (x, ..) = optimal(&o, 1e-9);
+    assert_eq!(x, [1e-8, 1e-8]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Nearly parallel rows
+// ---------------------------------------------------------------------------------------
+
+/// Rows `x0 >= 1` and `cos(a) x0 + sin(a) x1 >= cos(a)` both through the optimum (1, 0) of
+/// `min 1/2 |x|^2 + 2 x0`: consistent. Expected: Optimal at (1, 0) for every angle, the
+/// tilted row inactive or with a zero multiplier.
+#[test]
+fn nearly_parallel_consistent_rows() {
+    for a in [1e-6f64, 1e-9, 1e-12] {
+        let o = Owned {
+            n: 2,
+            p: eye(2, 1.0),
+            q: vec![2.0, 0.0],
+            c: vec![1.0, 0.0, a.cos(), a.sin()],
+            l: vec![1.0, a.cos()],
+            u: vec![INF, INF],
+            ..Owned::default()
+        };
+        let (x, _, y, _) = optimal(&o, 1e-9);
+        assert!(
+            (x[0] - 1.0).abs() < 1e-9 && x[1].abs() < 1e-6,
+            "a {a:e}: {x:?}"
+        );
+        assert!((y[0] + y[1] * a.cos() + 3.0).abs() < 1e-6, "a {a:e}: {y:?}");
+        // The same rows as equalities: x = (1, 0) is their only common point.
+        let e = Owned {
+            a: o.c.clone(),
+            b: o.l.clone(),
+            c: vec![],
+            l: vec![],
+            u: vec![],
+            ..o.clone()
+        };
+        let mut s = solver_for(&e);
+        match s.solve(&e.view()) {
+            Ok(sol) => {
+                check_kkt(&e.view(), &sol, 1e-9).unwrap();
+                assert!((sol.x[0] - 1.0).abs() < 1e-9, "a {a:e}: {:?}", sol.x);
+            }
+            Err(err) => panic!("a {a:e}: equalities: {err:?}"),
+        }
+    }
+}
+
+/// `x0 >= 1` and `cos(a) x0 + sin(a) x1 <= cos(a) - 0.5`: feasible only far out
+/// (`x1 <= -0.5 / tan(a)`). At `a = 1e-6` the second row is independent to every tolerance:
+/// expected Optimal with `x1 ~ -5e5`. At `a = 1e-9` and `1e-12` the rows are dependent in the
+/// solver's metric (`dependency_tolerance` 1e-10 of the row's length, in `P^-1`'s metric;
+/// the feasible points have `|x| > 5e8`): expected `Infeasible` with a certificate that checks,
+/// or Optimal with KKT (both are honest); never a loop.
+#[test]
+fn nearly_parallel_inconsistent_rows() {
+    for a in [1e-6f64, 1e-9, 1e-12] {
+        let o = Owned {
+            n: 2,
+            p: eye(2, 1.0),
+            q: vec![0.0, 0.0],
+            c: vec![1.0, 0.0, a.cos(), a.sin()],
+            l: vec![1.0, -INF],
+            u: vec![INF, a.cos() - 0.5],
+            ..Owned::default()
+        };
+        let mut s = solver_for(&o);
+        let r = s.solve(&o.view()).map(|sol| sol.x.to_vec());
+        assert!(
+            s.solution().iterations <= 10,
+            "a {a:e}: {} iterations",
+            s.solution().iterations
+        );
+        match r {
+            Ok(x) => {
+                check_kkt(&o.view(), &s.solution(), 1e-8).unwrap();
+                assert!(x[1] < -0.4 / a.tan(), "a {a:e}: {x:?}");
+            }
+            Err(SolveError::Infeasible { .. }) => {
+                assert!(
+                    a < 1e-6,
+                    "a {a:e}: the rows are independent, expected optimal"
+                );
+                check_certificate(&o.view(), &s.solution()).unwrap();
+            }
+            Err(e) => panic!("a {a:e}: {e:?}"),
+        }
+    }
+}
+
+/// Three rows fanned out by `a` around one direction, all through the same point, as lower
+/// sides, with the optimum pushed into them: at most `n = 2` active, Optimal, KKT.
+#[test]
+fn fan_of_nearly_parallel_rows_through_one_point() {
+    for a in [1e-6f64, 1e-9, 1e-12] {
+        let mut c = Vec::new();
+        let mut l = Vec::new();
+        for k in -1..=1 {
+            let t = k as f64 * a;
+            c.extend_from_slice(&[t.cos(), t.sin()]);
+            l.push(t.cos()); // through (1, 0)
+        }
+        let o = Owned {
+            n: 2,
+            p: eye(2, 1.0),
+            q: vec![2.0, 0.5],
+            c,
+            l,
+            u: vec![INF; 3],
+            ..Owned::default()
+        };
+        let mut s = solver_for(&o);
+        let sol = s
+            .solve(&o.view())
+            .unwrap_or_else(|e| panic!("a {a:e}: {e:?}"));
+        check_kkt(&o.view(), &sol, 1e-8).unwrap();
+        assert!(sol.active_set.len() <= 2);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Exact duplicates in mixed forms
+// ---------------------------------------------------------------------------------------
+
+/// The row `x0 + x1` as an equality `= 1`, as a two-sided row `1 <= . <= 1`, as a lower side
+/// `2 (x0 + x1) >= 2`, as an upper side `-(x0 + x1) <= -1` ... all the same constraint, and
+/// `x0` as a bound and as a row. Expected: Optimal at the projection, one of the copies
+/// carrying the multiplier.
+#[test]
+fn exact_duplicates_in_mixed_forms_consistent() {
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![-3.0, 1.0],
+        a: vec![1.0, 1.0],
+        b: vec![1.0],
+        c: vec![1.0, 1.0, 2.0, 2.0, -1.0, -1.0, 1.0, 0.0, -1.0, -1.0],
+        l: vec![1.0, 2.0, -INF, -INF, -1.0],
+        u: vec![1.0, INF, -1.0, 1.5, -1.0],
+        lb: vec![-INF, -INF],
+        ub: vec![1.5, INF],
+    };
+    // Unconstrained (3, -1); on x0 + x1 = 1 the projection is (2.5, -1.5); x0 <= 1.5 (bound and
+    // row 3) then gives (1.5, -0.5).
+    let (x, y_eq, y_in, y_b) = optimal(&o, 1e-9);
+    assert!(
+        (x[0] - 1.5).abs() < 1e-12 && (x[1] + 0.5).abs() < 1e-12,
+        "{x:?}"
+    );
+    // The multipliers of the copies add up to the single row's.
+    let on_row = y_eq[0] + y_in[0] + 2.0 * y_in[1] - y_in[2] - y_in[4];
+    let on_x0 = y_in[3] + y_b[0];
+    // Stationarity: x + q + on_row (1, 1) + on_x0 (1, 0) = 0.
+    assert!((x[1] + 1.0 + on_row).abs() < 1e-12);
+    assert!((x[0] - 3.0 + on_row + on_x0).abs() < 1e-12);
+}
+
+/// The same row with contradictory values in different forms. Expected: Infeasible with a
+/// certificate, at the row that contradicts the equality.
+#[test]
+fn exact_duplicates_in_mixed_forms_contradictory() {
+    // x0 + x1 = 1 (equality) and -(x0 + x1) <= -2 (upper side of a negated copy).
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![0.0, 0.0],
+        a: vec![1.0, 1.0],
+        b: vec![1.0],
+        c: vec![-1.0, -1.0],
+        l: vec![-INF],
+        u: vec![-2.0],
+        ..Owned::default()
+    };
+    infeasible(&o, Some(Constraint::IneqUpper(0)));
+    // The equality twice with different right-hand sides, the second scaled by -2.
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![0.0, 0.0],
+        a: vec![1.0, 1.0, -2.0, -2.0],
+        b: vec![1.0, -3.0],
+        ..Owned::default()
+    };
+    infeasible(&o, Some(Constraint::Equality(1)));
+    // A bound and an identical row: x0 <= 1 as a bound, x0 >= 2 as a row.
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![0.0, 0.0],
+        c: vec![1.0, 0.0],
+        l: vec![2.0],
+        u: vec![INF],
+        lb: vec![-INF, -INF],
+        ub: vec![1.0, INF],
+        ..Owned::default()
+    };
+    infeasible(&o, None);
+}
+
+// ---------------------------------------------------------------------------------------
+// Zero rows
+// ---------------------------------------------------------------------------------------
+
+/// Zero rows whose sides contain 0, in both parts, next to ordinary rows. Expected: Optimal,
+/// the zero rows carry no multiplier.
+#[test]
+fn zero_rows_with_feasible_sides() {
+    let o = Owned {
+        n: 3,
+        p: eye(3, 2.0),
+        q: vec![-2.0, -4.0, 6.0],
+        a: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+        b: vec![0.0, 1.0, 0.0],
+        c: vec![0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0, 0.0],
+        l: vec![0.0, -INF, -1.0, -INF],
+        u: vec![0.0, 0.0, INF, 0.0],
+        ..Owned::default()
+    };
+    let (x, y_eq, y_in, _) = optimal(&o, 1e-9);
+    assert_eq!((y_eq[0], y_eq[2]), (0.0, 0.0));
+    assert_eq!((y_in[0], y_in[1], y_in[2]), (0.0, 0.0, 0.0));
+    assert!((x.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+}
+
+/// Zero rows whose sides exclude 0. Expected: Infeasible at that row, with a certificate
+/// (for an equality, oriented by the sign of `b`).
+#[test]
+fn zero_rows_with_infeasible_sides() {
+    let z = |a: Vec<f64>, b: Vec<f64>, l: Vec<f64>, u: Vec<f64>| Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![1.0, -1.0],
+        c: if l.is_empty() {
+            vec![]
+        } else {
+            vec![0.0; 2 * l.len()]
+        },
+        a,
+        b,
+        l,
+        u,
+        ..Owned::default()
+    };
+    // Equality part: 0 = -1, and 0 = 1e-300 (the side is tiny but not zero).
+    infeasible(
+        &z(vec![0.0; 2], vec![-1.0], vec![], vec![]),
+        Some(Constraint::Equality(0)),
+    );
+    infeasible(
+        &z(vec![0.0; 2], vec![1e-300], vec![], vec![]),
+        Some(Constraint::Equality(0)),
+    );
+    // After a consistent equality.
+    infeasible(
+        &z(vec![1.0, 1.0, 0.0, 0.0], vec![1.0, 2.0], vec![], vec![]),
+        Some(Constraint::Equality(1)),
+    );
+    // Inequality part: upper side below 0; two-sided row [1, 2].
+    infeasible(
+        &z(vec![], vec![], vec![-INF], vec![-1e-3]),
+        Some(Constraint::IneqUpper(0)),
+    );
+    infeasible(
+        &z(vec![], vec![], vec![1.0], vec![2.0]),
+        Some(Constraint::IneqLower(0)),
+    );
+    // Both parts have a zero row; the equality one is fine, the inequality one is not.
+    infeasible(
+        &z(vec![0.0; 2], vec![0.0], vec![0.5], vec![INF]),
+        Some(Constraint::IneqLower(0)),
+    );
+}
+
+// ---------------------------------------------------------------------------------------
+// Warm starts asking for more active rows than variables
+// ---------------------------------------------------------------------------------------
+
+/// Six rows `c_k' x <= c_k' (1, 1)` and the equality `x0 = x1` through the optimum (1, 1)
+/// of a 2-variable problem, the upper bounds there too; given as a warm-start list of 15
+/// entries (every row twice, both bounds, the equality, a side that is absent). Expected:
+/// the cold answer (Optimal at (1, 1), at most 2 active), in both front-ends, sized with no
+/// slack, with no buffer overrun.
+#[test]
+fn warm_start_list_longer_than_n() {
+    let o = through_one_point(1.0);
+    let (x_cold, ..) = optimal(&o, 1e-9);
+    assert!(close(&x_cold, &[1.0, 1.0], 1e-12), "{x_cold:?}");
+    let mut list: Vec<Constraint> = (0..6).map(Constraint::IneqUpper).collect();
+    list.extend((0..6).rev().map(Constraint::IneqUpper));
+    list.extend([Constraint::BoundUpper(0), Constraint::BoundUpper(1)]);
+    list.push(Constraint::Equality(0));
+    list.push(Constraint::IneqLower(2)); // the side that is absent
+    assert!(list.len() > 7 * o.n);
+    let warm = WarmStart {
+        reuse_factorization: false,
+        active_set: InitialActiveSet::Given(&list),
+    };
+    let mut s = solver_for(&o);
+    let sol = s.solve_warm(&o.view(), &warm).unwrap();
+    check_kkt(&o.view(), &sol, 1e-9).unwrap();
+    assert!(sol.active_set.len() <= 2, "{:?}", sol.active_set);
+    assert!(close(sol.x, &x_cold, 1e-12));
+
+    // The fixed-size front-end, sized with no slack.
+    let mut qp = FixedProblem::<2, 1, 6>::default();
+    qp.p = [[2.0, 0.0], [0.0, 2.0]];
+    qp.q = [-10.0, -10.0];
+    qp.a = [[1.0, -1.0]];
+    for k in 0..6 {
+        qp.c[k] = [o.c[2 * k], o.c[2 * k + 1]];
+        qp.u[k] = o.u[k];
+    }
+    qp.lb = [-1.0, -1.0];
+    qp.ub = [1.0, 1.0];
+    let mut fs = FixedSolver::new();
+    let sol = fs.solve_warm(&qp, &warm).unwrap();
+    assert!(sol.active_set.len() <= 2);
+    assert!(close(sol.x, &x_cold, 1e-12));
+    // Warm again from the previous active set, reusing the factorization.
+    let again = WarmStart {
+        reuse_factorization: true,
+        active_set: InitialActiveSet::Previous,
+    };
+    let sol = fs.solve_warm(&qp, &again).unwrap();
+    assert!(close(sol.x, &x_cold, 1e-12));
+}
+
+/// `min |x - (5, 5)|^2` with `x0 = x1`, six rows `c_k' x <= c_k' (p, p)` and `x <= (p, p)`:
+/// the optimum is (p, p).
+fn through_one_point(p: f64) -> Owned {
+    let mut c = Vec::new();
+    let mut u = Vec::new();
+    for k in 0..6 {
+        let t = 0.3 + 0.25 * k as f64;
+        c.extend_from_slice(&[t.cos(), t.sin()]);
+        u.push((t.cos() + t.sin()) * p);
+    }
+    Owned {
+        n: 2,
+        p: eye(2, 2.0),
+        q: vec![-10.0, -10.0],
+        a: vec![1.0, -1.0],
+        b: vec![0.0],
+        c,
+        l: vec![-INF; 6],
+        u,
+        lb: vec![-1.0, -1.0],
+        ub: vec![p, p],
+    }
+}
+
+/// The same with the optimum at the origin, every side 0. Expected: Optimal at (0, 0). Got
+/// (defect D4 in fuzz/README.md): `Inaccurate { primal: 0.707 }`: x0 = -8.9e-16 violates
+/// `x0 - x1 = 0` by 8.9e-16, which relative to `|b| + |a| |x| = 1.3e-15` is 0.7: the final
+/// primal test has no data-scale term, so at x = 0 rounding alone fails it.
+#[test]
+#[ignore = "defect D4 (fuzz/README.md): reported to the solver owner, not fixed yet"]
+fn rows_through_the_origin_at_the_optimum() {
+    let o = through_one_point(0.0);
+    let (x, ..) = optimal(&o, 1e-9);
+    assert!(x.iter().all(|v| v.abs() < 1e-12), "{x:?}");
+}
+
+/// A warm-start list whose rows are infeasible together (x0 >= 1 and x0 <= 0 both listed):
+/// expected Infeasible with a certificate, as from a cold start.
+#[test]
+fn warm_start_list_of_contradictory_rows() {
+    let o = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![0.0, 0.0],
+        c: vec![1.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+        l: vec![1.0, -INF, -INF],
+        u: vec![INF, 0.0, 5.0],
+        ..Owned::default()
+    };
+    let list = [
+        Constraint::IneqLower(0),
+        Constraint::IneqUpper(1),
+        Constraint::IneqUpper(2),
+        Constraint::IneqLower(0),
+    ];
+    let warm = WarmStart {
+        reuse_factorization: false,
+        active_set: InitialActiveSet::Given(&list),
+    };
+    let mut s = solver_for(&o);
+    let r = s.solve_warm(&o.view(), &warm).map(|_| ());
+    assert!(matches!(r, Err(SolveError::Infeasible { .. })), "{r:?}");
+    check_certificate(&o.view(), &s.solution()).unwrap();
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation at the ends of the exponent range (found by fuzz/solve_fixed and solve_dyn)
+// ---------------------------------------------------------------------------------------
+
+/// An asymmetric `P` whose entries are so small (or so large) that the squares of their
+/// differences underflow to 0 (overflow to inf, as does the tolerance's square). Expected:
+/// `InvalidInput(NotSymmetric)` naming the entry, as at any scale.
+#[test]
+fn asymmetry_is_found_at_the_ends_of_the_exponent_range() {
+    use qp_dual::{Field, InputErrorKind};
+    for (d, off) in [
+        (1e-300, -1e-300),
+        (0.0, 8.9e-318),
+        (1e300, 1e300),
+        (1e-200, 1e-170),
+    ] {
+        let o = Owned {
+            n: 2,
+            p: vec![d, off, 0.0, d],
+            q: vec![0.0, 0.0],
+            ..Owned::default()
+        };
+        let mut s = solver_for(&o);
+        match s.solve(&o.view()) {
+            Err(SolveError::InvalidInput(e)) => {
+                assert_eq!(
+                    (e.field, e.index, e.kind),
+                    (Field::P, 2, InputErrorKind::NotSymmetric)
+                );
+            }
+            other => panic!(
+                "P = [[{d:e}, {off:e}], [0, {d:e}]]: {:?}",
+                other.map(|s| s.x.to_vec())
+            ),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Open defects found by fuzzing (fuzz/README.md), stated as the expected behaviour
+// ---------------------------------------------------------------------------------------
+
+/// `n = 1` with the consistent equalities `x = 1` and `2x = 2`. Expected: Optimal at 1, the
+/// second row skipped as dependent. Got (D1): a panic, slice index past `R` in
+/// `add_equalities`.
+#[test]
+#[ignore = "defect D1 (fuzz/README.md): reported to the solver owner, not fixed yet"]
+fn more_equalities_than_variables() {
+    let o = Owned {
+        n: 1,
+        p: vec![1.0],
+        q: vec![0.0],
+        a: vec![1.0, 2.0],
+        b: vec![1.0, 2.0],
+        ..Owned::default()
+    };
+    let (x, ..) = optimal(&o, 1e-12);
+    assert_eq!(x, [1.0]);
+    let mut qp = FixedProblem::<1, 2, 0>::default();
+    qp.p = [[1.0]];
+    qp.a = [[1.0], [2.0]];
+    qp.b = [1.0, 2.0];
+    assert_eq!(FixedSolver::new().solve(&qp).unwrap().x, [1.0]);
+}
+
+/// A semidefinite-looking `P = diag(1, 1e-16)`, `q = (1, -1)`, `x0 >= 0`: whatever the
+/// status, the iterations stay within the documented cap `10 (me + mi + 2n) + 100 = 140`.
+/// Got (D5): `MaxIterations { iterations: 500 }` (the proximal loop runs all its 500 outer
+/// steps).
+#[test]
+#[ignore = "defect D5 (fuzz/README.md): reported to the solver owner, not fixed yet"]
+fn proximal_loop_respects_the_iteration_cap() {
+    let o = Owned {
+        n: 2,
+        p: vec![1.0, 0.0, 0.0, 1e-16],
+        q: vec![1.0, -1.0],
+        lb: vec![0.0, -INF],
+        ub: vec![INF, INF],
+        ..Owned::default()
+    };
+    let mut s = solver_for(&o);
+    let _ = s.solve(&o.view());
+    assert!(
+        s.solution().iterations <= 140,
+        "{}",
+        s.solution().iterations
+    );
+}
