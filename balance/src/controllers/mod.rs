@@ -368,15 +368,52 @@ pub(crate) fn add_cop_term<const N: usize>(
     }
 }
 
-/// `P_F = J_c W_c J_c^T` (12 x 12) into `p` at `(o, o)`.
+/// `P_F = J_c W_c J_c^T` (12 x 12) into `p` at `(o, o)`: each entry `w_c (J_c J_c^T)_ij` is
+/// one dot product written to both triangles; with a [`ChainLayout`] the feet's blocks
+/// touch disjoint legs, so the off-diagonal blocks are zero and the diagonal ones are sums
+/// over the leg's 6 joints (the same nonzero terms in the same order as the dense sum).
 pub(crate) fn write_torque_term<const N: usize>(
     p: &mut [[f64; N]; N],
     o: usize,
     inputs: &Inputs,
     w: &Weights,
 ) {
-    let pf: SMatrix<f64, NF, NF> = (inputs.j_c * inputs.j_c.transpose()) * w.w_c;
-    write_block(p, o, o, &pf);
+    let jc = inputs.j_c.as_slice(); // 12 x 20 by columns
+    let dot = |i: usize, j: usize, cols: core::ops::Range<usize>| -> f64 {
+        let mut d = 0.0;
+        for c in cols {
+            d += jc[NF * c + i] * jc[NF * c + j];
+        }
+        d * w.w_c
+    };
+    match inputs.layout {
+        Some(layout) => {
+            for k in 0..2 {
+                // Joint columns of leg k in J_c (joint j is velocity column 6 + j).
+                let cols = layout.legs[k] - 6..layout.legs[k] - 6 + ChainLayout::LEG;
+                let (r, other) = (6 * k, 6 * (1 - k));
+                for i in r..r + 6 {
+                    for j in i..r + 6 {
+                        let v = dot(i, j, cols.clone());
+                        p[o + i][o + j] = v;
+                        p[o + j][o + i] = v;
+                    }
+                    for j in other..other + 6 {
+                        p[o + i][o + j] = 0.0;
+                    }
+                }
+            }
+        }
+        None => {
+            for i in 0..NF {
+                for j in i..NF {
+                    let v = dot(i, j, 0..NJ);
+                    p[o + i][o + j] = v;
+                    p[o + j][o + i] = v;
+                }
+            }
+        }
+    }
 }
 
 /// The closed-chain and hand rows `[J_feet; J_hands] qdd = [a_feet - Jdot qd; a_hands - Jdot
@@ -406,7 +443,8 @@ pub(crate) fn write_motion_rows<const N: usize>(
 }
 
 /// The acceleration block of the cost: `P = A_B^T W_SD A_B + diag(0, W_theta)` at `(o, o)`,
-/// `q = A_B^T W_SD rhs` at `o` (`rhs` = `C_B + G_B - P_c F` or `C_B - L_B_dot^ref`).
+/// `q = A_B^T W_SD rhs` at `o` (`rhs` = `C_B + G_B - P_c F` or `C_B - L_B_dot^ref`). Row `i`
+/// of `A_B^T A_B` is `sum_r A_B[r, i] A_B[r, :]`, accumulated straight into `P`'s row.
 pub(crate) fn write_motion_cost<const N: usize>(
     p: &mut [[f64; N]; N],
     q: &mut [f64; N],
@@ -415,15 +453,33 @@ pub(crate) fn write_motion_cost<const N: usize>(
     rhs: &Vector6<f64>,
     w: &Weights,
 ) {
-    let at = inputs.a_b.transpose();
-    let pm: SMatrix<f64, NV, NV> = (at * inputs.a_b) * w.w_sd;
-    write_block(p, o, o, &pm);
+    // A_B by rows (26 contiguous), so that a row of P is 6 axpys of constant length.
+    let mut rows = [[0.0f64; NV]; 6];
+    for c in 0..NV {
+        for r in 0..6 {
+            rows[r][c] = inputs.a_b[(r, c)];
+        }
+    }
+    for i in 0..NV {
+        let mut acc = [0.0f64; NV];
+        for r in 0..6 {
+            let s = rows[r][i];
+            for j in 0..NV {
+                acc[j] += s * rows[r][j];
+            }
+        }
+        let row = &mut p[o + i][o..o + NV];
+        for j in 0..NV {
+            row[j] = acc[j] * w.w_sd;
+        }
+        let mut d = 0.0;
+        for r in 0..6 {
+            d += rows[r][i] * rhs[r];
+        }
+        q[o + i] = d * w.w_sd;
+    }
     for j in 6..NV {
         p[o + j][o + j] += w.w_theta;
-    }
-    let qm: SVector<f64, NV> = (at * rhs) * w.w_sd;
-    for i in 0..NV {
-        q[o + i] = qm[i];
     }
 }
 
