@@ -1,11 +1,11 @@
 //! Reporting the experiment: the Table 3 printout beside the paper's figures, the task
-//! metrics, the JSON of balance.md sec. 7, CSV trajectories, SVG plots and qp-json dumps.
+//! metrics, the JSON of balance.md sec. 7, CSV trajectories and SVG plots (the qp-json dumps
+//! of `--dump-qps` are written by `qp_dual::json`).
 
 use crate::experiment::{Config, Row, RowResult, Stats};
 use crate::model::SoleGeometry;
 use plotters::prelude::*;
-use qp_dual::{Constraint, Problem, Solution};
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::Path;
@@ -501,86 +501,4 @@ fn plot_times(path: &Path, results: &[RowResult]) -> PlotResult {
         .draw()?;
     root.present()?;
     Ok(())
-}
-
-fn side(v: f64) -> Value {
-    if v.is_finite() && v.abs() < qp_dual::INFINITY_BOUND {
-        json!(v)
-    } else {
-        Value::Null
-    }
-}
-
-fn matrix(m: &[f64], n: usize) -> Value {
-    Value::Array(
-        m.chunks(n.max(1))
-            .map(|r| Value::Array(r.iter().map(|&v| json!(v)).collect()))
-            .collect(),
-    )
-}
-
-/// A problem in the format of qp-json.md, with `solution` (a qp-json.md solution object) as
-/// our solver returned it.
-pub fn qp_json(name: &str, p: &Problem, s: &Solution) -> Value {
-    let n = p.n;
-    let mut o = Map::new();
-    o.insert("name".into(), json!(name));
-    o.insert("n".into(), json!(n));
-    o.insert("P".into(), matrix(p.p, n));
-    o.insert("q".into(), json!(p.q));
-    if !p.b.is_empty() {
-        o.insert("A".into(), matrix(p.a, n));
-        o.insert("b".into(), json!(p.b));
-    }
-    if !p.l.is_empty() {
-        o.insert("C".into(), matrix(p.c, n));
-        o.insert(
-            "l".into(),
-            Value::Array(p.l.iter().map(|&v| side(v)).collect()),
-        );
-        o.insert(
-            "u".into(),
-            Value::Array(p.u.iter().map(|&v| side(v)).collect()),
-        );
-    }
-    let has_bounds =
-        p.lb.iter()
-            .chain(p.ub.iter())
-            .any(|v| v.abs() < qp_dual::INFINITY_BOUND);
-    if has_bounds {
-        o.insert(
-            "lb".into(),
-            Value::Array(p.lb.iter().map(|&v| side(v)).collect()),
-        );
-        o.insert(
-            "ub".into(),
-            Value::Array(p.ub.iter().map(|&v| side(v)).collect()),
-        );
-    }
-    let mut active_ineq = Vec::new();
-    let mut active_bounds = Vec::new();
-    for c in s.active_set {
-        match *c {
-            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => active_ineq.push(i),
-            Constraint::BoundLower(j) | Constraint::BoundUpper(j) => active_bounds.push(j),
-            Constraint::Equality(_) => {}
-        }
-    }
-    o.insert(
-        "solution".into(),
-        json!({
-            "name": name,
-            "status": "optimal",
-            "x": s.x,
-            "objective": s.objective,
-            "y_eq": s.y_eq,
-            "y_ineq": s.y_ineq,
-            "y_bounds": if has_bounds { json!(s.y_bounds) } else { json!(vec![0.0; n]) },
-            "active_ineq": active_ineq,
-            "active_bounds": active_bounds,
-            "iterations": s.iterations,
-            "message": "qp-dual (FixedSolver), as solved in the balance experiment",
-        }),
-    );
-    Value::Object(o)
 }

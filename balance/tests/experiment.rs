@@ -280,9 +280,10 @@ fn the_report_writes_json_csv_svg_and_qp_dumps() {
     for row in Row::ALL {
         let r = run_row_with(&model, &config, row, 2, &mut |sim, _| {
             if row == Row::NonSequential {
-                dump = Some(report::qp_json(
-                    "ns",
+                dump = Some(qp_dual::json::problem_with_solution_to_json(
                     &sim.nonseq.problem(),
+                    Some("ns"),
+                    None,
                     &sim.nonseq.solution(),
                 ));
             }

@@ -380,7 +380,12 @@ fn table3(args: &[String]) -> Result<(), Failure> {
             let k = (rec.t / config.dt).round() as usize;
             let add = |list: &mut Vec<Value>, what: &str, c: &dyn QpController| {
                 let name = format!("row{} {what} step {k} t={:.2}", row.number(), rec.t);
-                list.push(report::qp_json(&name, &c.problem(), &c.solution()));
+                list.push(qp_dual::json::problem_with_solution_to_json(
+                    &c.problem(),
+                    Some(&name),
+                    None,
+                    &c.solution(),
+                ));
             };
             match row {
                 Row::QpPinv => add(&mut fo, "FO-QP (16)", &sim.fo_qp),
