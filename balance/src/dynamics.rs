@@ -55,9 +55,6 @@
 //! assert_eq!(data.p_c().shape(), (6, 12));
 //! ```
 
-// The recursions index several per-body arrays by the same body number.
-#![allow(clippy::needless_range_loop)]
-
 use crate::model::{FrameId, Model, ModelError};
 use crate::spatial::{axis_angle, exp6, Force, Inertia, Motion, Se3};
 use nalgebra::{

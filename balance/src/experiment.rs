@@ -12,9 +12,6 @@
 //!
 //! A step allocates nothing (see the allocation test).
 
-// Index loops mirror the formulas.
-#![allow(clippy::needless_range_loop)]
-
 use crate::contact::{cop, ContactModel};
 use crate::controllers::{
     ControlError, FoPinv, FoQp, Inputs, MoPinv, MoPinvGains, MoQp, NonSequential, Targets, Weights,

@@ -23,9 +23,6 @@
 //! - Load share: the desired CMP projected on the segment between the sole centres; the
 //!   share of the left foot is the projection's parameter from right (0) to left (1).
 
-// Index loops mirror the formulas.
-#![allow(clippy::needless_range_loop)]
-
 use crate::controllers::{Inputs, Targets, NJ};
 use crate::dynamics::Data;
 use crate::spatial::{log3, Force, Se3};

@@ -3,8 +3,6 @@
 //! robot and that every QP answer satisfies KKT (checked here, independently of qp-dual's own
 //! verification).
 
-#![allow(clippy::needless_range_loop)]
-
 use balance::controllers::QpController;
 use balance::experiment::{run_row_with, Config, Row, RowResult, Simulation, StepRecord};
 use balance::Model;

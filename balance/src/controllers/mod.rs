@@ -36,9 +36,6 @@
 //! [`Weights::default`] uses `W_theta = 1e-4 I` (the paper's `I` makes MO-QP stop ~10 mm short
 //! of the CoM target on a 6 kg robot, balance.md sec. 4); [`Weights::paper`] is as printed.
 
-// Index loops mirror the formulas.
-#![allow(clippy::needless_range_loop)]
-
 mod fo_pinv;
 mod fo_qp;
 mod mo_pinv;
