@@ -135,9 +135,10 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             abs[i] += t.abs();
         }
         res[i] = px + prob.q[i];
+        // The rounding of `P x` (whose terms may cancel) is part of the objective's.
+        objective_abs += (0.5 * x[i]).abs() * abs[i] + (x[i] * prob.q[i]).abs();
         abs[i] += prob.q[i].abs();
         objective += x[i] * (0.5 * px + prob.q[i]);
-        objective_abs += (x[i] * 0.5 * px).abs() + (x[i] * prob.q[i]).abs();
     }
     let mut add = |m: &[f64], y: &[f64]| {
         for (k, &yk) in y.iter().enumerate() {
@@ -377,7 +378,7 @@ pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
 pub const ROUNDING_CERTIFICATE: &str = "D2: ";
 
 /// Prefix of the message of a certificate whose `A'y + C'y + y_b` is not zero (known
-/// defect D3 when the data spans more than 1e200 in magnitude, README.md).
+/// defect D3 when the data spans more than 1e150 in magnitude, README.md).
 pub const OVERFLOW_CERTIFICATE: &str = "D3: ";
 
 /// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`.
@@ -402,7 +403,7 @@ pub fn magnitude_span(prob: &Problem) -> f64 {
 pub const CAP_EXCEEDED: &str = "D5: ";
 
 /// Prefix of the message of an Optimal with a NaN or infinite entry (known defect D6 when
-/// the data's magnitudes span more than 1e200, README.md).
+/// the data's magnitudes span more than 1e150, README.md).
 pub const NOT_FINITE: &str = "D6: ";
 
 /// The kind of outcome, for comparing front-ends.

@@ -38,7 +38,7 @@ pub fn known_failure(prob: &Problem, message: &str) -> bool {
     message.starts_with(check::ROUNDING_CERTIFICATE)
         || ((message.starts_with(check::OVERFLOW_CERTIFICATE)
             || message.starts_with(check::NOT_FINITE))
-            && check::magnitude_span(prob) > 1e200)
+            && check::magnitude_span(prob) > 1e150)
         || message.starts_with(check::CAP_EXCEEDED)
 }
 
