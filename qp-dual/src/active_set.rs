@@ -20,7 +20,7 @@ use crate::factor::{
     apply_reflector, back_substitute, backward_solve, cholesky, drop_column, forward_solve,
     invert_factor, make_reflector, max_diagonal, rotate_into_first,
 };
-use crate::linalg::{axpy, dot, norm2, Dim};
+use crate::linalg::{all_finite, axpy, dot, norm2, Dim};
 use crate::problem::{has_lower, has_upper, Problem};
 use crate::status::{
     Constraint, Field, InitialActiveSet, InputError, InputErrorKind, Settings, Solution,
@@ -42,6 +42,9 @@ pub(crate) struct State {
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
+    /// `|P^-1 q|`, the size of the unconstrained minimum: the scale of the rounding errors
+    /// in every iterate (see `Work::x_size`).
+    pub x_scale: f64,
     /// Whether any bound of the current problem is finite.
     pub finite_bounds: bool,
     /// Whether `j` holds `J0 Q` (false right after the equality phase; see `ensure_j`).
@@ -113,6 +116,12 @@ pub(crate) struct Work<'w, D: Dim> {
     pub tau: &'w mut [f64],
     pub state: &'w mut State,
 }
+
+/// Rounding allowance of the primal tests, relative to the unconstrained minimum's size.
+const ROUNDING: f64 = 1e3 * f64::EPSILON;
+
+/// Relative tolerance of the infeasibility certificate's own check.
+const CERTIFICATE_TOLERANCE: f64 = 1e-9;
 
 /// Cap on proximal outer steps (each is a warm-started solve).
 const MAX_PROXIMAL_STEPS: usize = 500;
@@ -266,6 +275,14 @@ impl<D: Dim> Work<'_, D> {
         x_prev[..n].fill(0.0);
         let mut result = Err(SolveError::MaxIterations { iterations: 0 });
         for step in 0..MAX_PROXIMAL_STEPS {
+            // A step re-adds the equalities and the active rows before its own loop: stop
+            // while that still fits under the cap.
+            if self.state.iterations + prob.me() + self.state.n_active >= cap {
+                result = Err(SolveError::MaxIterations {
+                    iterations: self.state.iterations,
+                });
+                break;
+            }
             for i in 0..n {
                 q_shift[i] = prob.q[i] - rho * x_prev[i];
             }
@@ -296,7 +313,7 @@ impl<D: Dim> Work<'_, D> {
             if rho * dx <= 0.01 * settings.kkt_tolerance * (qnorm + scale * xmax) {
                 break;
             }
-            if step + 1 == MAX_PROXIMAL_STEPS || self.state.iterations >= cap {
+            if step + 1 == MAX_PROXIMAL_STEPS {
                 result = Err(SolveError::MaxIterations {
                     iterations: self.state.iterations,
                 });
@@ -321,6 +338,11 @@ impl<D: Dim> Work<'_, D> {
         for i in 0..prob.mi() {
             self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
+        // |P^-1 q| (x is scratch here; phase 1 overwrites it).
+        self.x[..n].copy_from_slice(&prob.q[..n]);
+        forward_solve(self.dim, self.chol, self.x);
+        backward_solve(self.dim, self.chol, self.x);
+        self.state.x_scale = norm2(&self.x[..n]);
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
             prob.has_bounds() && (0..n).any(|j| has_lower(prob.lb[j]) || has_upper(prob.ub[j]));
@@ -375,7 +397,7 @@ impl<D: Dim> Work<'_, D> {
                 match step.block {
                     Some(block) => self.drop_constraint(block),
                     // t2 not finite (underflow of d[q]^2): no sensible step exists.
-                    None => return Err(self.numerical_failure(prob)),
+                    None => return Err(self.numerical_failure(prob, settings)),
                 }
             }
         }
@@ -386,7 +408,7 @@ impl<D: Dim> Work<'_, D> {
     /// against its own tolerance. Active rows are not candidates.
     fn most_violated(&self, prob: &Problem, settings: &Settings) -> Option<Constraint> {
         let x = &*self.x;
-        let xnorm = norm2(x);
+        let xnorm = self.x_size(settings, norm2(x));
         let tol = settings.primal_tolerance;
         let mut best: Option<Constraint> = None;
         let mut worst = 0.0;
@@ -599,6 +621,11 @@ impl<D: Dim> Work<'_, D> {
         let mut q = 0;
         self.state.j_formed = false;
         for i in 0..prob.me() {
+            if q >= n {
+                // n independent rows already: every further one depends on them.
+                self.eq_flags[i] |= SKIPPED;
+                continue;
+            }
             let a = self.a_row(prob, i);
             let (done, rest) = self.r.split_at_mut(q * n);
             let col = &mut rest[..n];
@@ -608,7 +635,7 @@ impl<D: Dim> Work<'_, D> {
             for k in 0..q {
                 apply_reflector(&done[k * n..k * n + n], self.tau[k], k, col);
             }
-            let tail = if q < n { norm2(&col[q..]) } else { 0.0 };
+            let tail = norm2(&col[q..]);
             if !(tail > settings.dependency_tolerance * norm) {
                 self.eq_flags[i] |= SKIPPED;
                 continue;
@@ -666,7 +693,7 @@ impl<D: Dim> Work<'_, D> {
         prob: &Problem,
         settings: &Settings,
     ) -> Result<(), SolveError> {
-        let xnorm = norm2(&self.x[..self.n()]);
+        let xnorm = self.x_size(settings, norm2(&self.x[..self.n()]));
         for i in 0..prob.me() {
             if self.eq_flags[i] & SKIPPED == 0 {
                 continue;
@@ -701,7 +728,60 @@ impl<D: Dim> Work<'_, D> {
             let c = self.active[k];
             self.put_multiplier(c, -sign * self.rv[k]);
         }
-        SolveError::Infeasible { row: p }
+        if self.certificate_holds(prob) {
+            SolveError::Infeasible { row: p }
+        } else {
+            // The "contradiction" is rounding (or overflow): do not claim infeasibility.
+            SolveError::Inaccurate {
+                stationarity: f64::NAN,
+                primal: f64::INFINITY,
+            }
+        }
+    }
+
+    /// Checks the certificate in `y_*` as a user would: `A'y_eq + C'y_ineq + y_bounds = 0`
+    /// relative to its terms, and a support value negative beyond rounding.
+    fn certificate_holds(&mut self, prob: &Problem) -> bool {
+        let n = self.n();
+        self.d[..n].fill(0.0);
+        self.rv[..n].fill(0.0);
+        let mut support = 0.0;
+        let mut support_abs = 0.0;
+        for k in 0..prob.me() {
+            let y = self.y_eq[k];
+            add_row_term(self.a_row(prob, k), y, self.d, self.rv);
+            support += prob.b[k] * y;
+            support_abs += (prob.b[k] * y).abs();
+        }
+        for k in 0..prob.mi() {
+            let y = self.y_ineq[k];
+            add_row_term(self.c_row(prob, k), y, self.d, self.rv);
+            let side = if y > 0.0 { prob.u[k] } else { prob.l[k] };
+            if y != 0.0 {
+                support += side * y;
+                support_abs += (side * y).abs();
+            }
+        }
+        for j in 0..n {
+            let y = self.y_bounds[j];
+            self.d[j] += y;
+            self.rv[j] += y.abs();
+            if y != 0.0 {
+                let side = if y > 0.0 { prob.ub[j] } else { prob.lb[j] };
+                support += side * y;
+                support_abs += (side * y).abs();
+            }
+        }
+        let mut res = 0.0f64;
+        let mut scale = 0.0f64;
+        for i in 0..n {
+            res = res.max(self.d[i].abs());
+            scale = scale.max(self.rv[i]);
+        }
+        all_finite(&self.d[..n])
+            && support.is_finite()
+            && res <= CERTIFICATE_TOLERANCE * scale
+            && support < -CERTIFICATE_TOLERANCE * support_abs
     }
 
     /// Writes GI multiplier `lambda` of `c` into the output arrays (qp-json sign convention).
@@ -744,8 +824,15 @@ impl<D: Dim> Work<'_, D> {
             self.rv[i] = abs + prob.q[i].abs();
         }
         self.state.objective = objective;
-        if !settings.verify {
-            return if objective.is_finite() {
+        // A NaN or infinity anywhere in the answer is never "optimal" (folds with `max`
+        // below would silently drop a NaN).
+        let finite = all_finite(&self.x[..n])
+            && all_finite(&self.y_eq[..prob.me()])
+            && all_finite(&self.y_ineq[..prob.mi()])
+            && all_finite(&self.y_bounds[..n])
+            && objective.is_finite();
+        if !settings.verify || !finite {
+            return if finite {
                 Ok(())
             } else {
                 Err(SolveError::Inaccurate {
@@ -768,7 +855,7 @@ impl<D: Dim> Work<'_, D> {
         let res = self.d[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let scale = self.rv[..n].iter().fold(0.0f64, |m, v| m.max(*v));
         let stationarity = if res == 0.0 { 0.0 } else { res / scale };
-        let primal = self.primal_residual(prob);
+        let primal = self.primal_residual(prob, settings);
         if stationarity <= settings.kkt_tolerance && primal <= settings.primal_tolerance {
             Ok(())
         } else {
@@ -779,17 +866,17 @@ impl<D: Dim> Work<'_, D> {
         }
     }
 
-    fn numerical_failure(&self, prob: &Problem) -> SolveError {
+    fn numerical_failure(&self, prob: &Problem, settings: &Settings) -> SolveError {
         SolveError::Inaccurate {
             stationarity: f64::INFINITY,
-            primal: self.primal_residual(prob),
+            primal: self.primal_residual(prob, settings),
         }
     }
 
     /// Largest violation of any row side, relative to `|bound| + |row| |x|`.
-    fn primal_residual(&self, prob: &Problem) -> f64 {
+    fn primal_residual(&self, prob: &Problem, settings: &Settings) -> f64 {
         let x = &self.x[..self.n()];
-        let xnorm = norm2(x);
+        let xnorm = self.x_size(settings, norm2(x));
         let rel = |viol: f64, bound: f64, norm: f64| -> f64 {
             if viol <= 0.0 {
                 0.0
@@ -855,6 +942,15 @@ impl<D: Dim> Work<'_, D> {
             }
             _ => unreachable!(),
         }
+    }
+
+    /// The size of `x` the primal tolerances use: `|x|` plus a rounding allowance of
+    /// `ROUNDING / primal_tolerance` times the unconstrained minimum's size, since every
+    /// iterate is computed by cancellation from quantities of that size. A row side then
+    /// counts as violated beyond `primal_tolerance * (|side| + |row| x_size)`.
+    #[inline]
+    fn x_size(&self, settings: &Settings, xnorm: f64) -> f64 {
+        xnorm + ROUNDING / settings.primal_tolerance.max(f64::MIN_POSITIVE) * self.state.x_scale
     }
 
     /// `n_c' x` for the GI normal of `c`.

@@ -216,6 +216,22 @@ pub fn read_problem(value: &Value) -> Result<DenseProblem, FieldError> {
     let q = read_vector(obj, "q", n, "n", finite)?
         .ok_or_else(|| FieldError::new("q", "q is missing".to_owned()))?;
 
+    let present = |key: &str| !matches!(obj.get(key), None | Some(Value::Null));
+    match (present("A"), present("b")) {
+        (true, false) => {
+            return Err(FieldError::new(
+                "b",
+                "A is given but b is missing".to_owned(),
+            ))
+        }
+        (false, true) => {
+            return Err(FieldError::new(
+                "A",
+                "b is given but A is missing".to_owned(),
+            ))
+        }
+        _ => {}
+    }
     let (a, me) = read_matrix(obj, "A", None, n)?.unwrap_or_default();
     let b = read_vector(obj, "b", me, "one per row of A", finite)?.unwrap_or_default();
 

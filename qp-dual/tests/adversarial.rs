@@ -234,11 +234,10 @@ fn variables_scaled_give_the_scaled_answer() {
 /// A problem whose only feasible point is tiny next to the unconstrained minimum, at scale
 /// 1e-8: `P = 1e-8 I`, `q = 1e-8 (1, 1)` (unconstrained minimum (-1, -1)), the row
 /// `1e-8 (x0 + x1) = 2e-16` and bounds `lb = ub = (1e-8, 1e-8)`. `x = (1e-8, 1e-8)`
-/// satisfies everything exactly. Expected: Optimal at x. Got (defect D2 in fuzz/README.md):
-/// `Infeasible { row: BoundUpper(1) }` whose certificate has a support value at rounding
-/// level (x = 1e-8 + 5e-16 after the row: the step `x += t z` from (-1, -1) cancels).
+/// satisfies everything exactly. Expected: Optimal at x (to rounding: the step from the
+/// unconstrained minimum (-1, -1) cancels). This was defect D2 (an `Infeasible` with a
+/// rounding-level certificate), fixed by the rounding allowance of the primal tests.
 #[test]
-#[ignore = "defect D2 (fuzz/README.md): reported to the solver owner, not fixed yet"]
 fn tiny_feasible_point_far_from_the_unconstrained_minimum() {
     let s = 1e-8;
     let o = Owned {
@@ -253,7 +252,10 @@ fn tiny_feasible_point_far_from_the_unconstrained_minimum() {
         ..Owned::default()
     };
     let (x, ..) = optimal(&o, 1e-9);
-    assert_eq!(x, [s, s]);
+    // To the documented rounding allowance (1e3 eps |P^-1 q|, here |P^-1 q| = sqrt 2).
+    for xi in &x {
+        assert!((xi - s).abs() <= 1e3 * f64::EPSILON * 2f64.sqrt(), "{x:?}");
+    }
 }
 
 /// The same at scale 1: Optimal.
@@ -271,7 +273,14 @@ fn tiny_feasible_point_at_scale_one() {
         ..Owned::default()
     };
     let (x, ..) = optimal(&o, 1e-9);
-    assert_eq!(x, [1e-8, 1e-8]);
+    // Computed by cancellation from the unconstrained minimum (-1, -1): the bounds hold to
+    // the documented rounding allowance (1e3 eps |P^-1 q|), not bit for bit.
+    for xi in &x {
+        assert!(
+            (xi - 1e-8).abs() <= 1e3 * f64::EPSILON * 2f64.sqrt(),
+            "{x:?}"
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -627,7 +636,6 @@ fn through_one_point(p: f64) -> Owned {
 /// `x0 - x1 = 0` by 8.9e-16, which relative to `|b| + |a| |x| = 1.3e-15` is 0.7: the final
 /// primal test has no data-scale term, so at x = 0 rounding alone fails it.
 #[test]
-#[ignore = "defect D4 (fuzz/README.md): reported to the solver owner, not fixed yet"]
 fn rows_through_the_origin_at_the_optimum() {
     let o = through_one_point(0.0);
     let (x, ..) = optimal(&o, 1e-9);
@@ -709,7 +717,6 @@ fn asymmetry_is_found_at_the_ends_of_the_exponent_range() {
 /// second row skipped as dependent. Got (D1): a panic, slice index past `R` in
 /// `add_equalities`.
 #[test]
-#[ignore = "defect D1 (fuzz/README.md): reported to the solver owner, not fixed yet"]
 fn more_equalities_than_variables() {
     let o = Owned {
         n: 1,
@@ -733,7 +740,6 @@ fn more_equalities_than_variables() {
 /// Got (D5): `MaxIterations { iterations: 500 }` (the proximal loop runs all its 500 outer
 /// steps).
 #[test]
-#[ignore = "defect D5 (fuzz/README.md): reported to the solver owner, not fixed yet"]
 fn proximal_loop_respects_the_iteration_cap() {
     let o = Owned {
         n: 2,

@@ -596,3 +596,22 @@ fn non_finite_output_is_null() {
     // And the text is still JSON.
     serde_json::from_str::<Value>(&v.to_string()).unwrap();
 }
+
+#[test]
+fn equalities_need_both_a_and_b() {
+    for (text, key) in [
+        (
+            r#"{"n": 2, "P": [[1, 0], [0, 1]], "q": [0, 0], "A": [[1, 1]]}"#,
+            "b is missing",
+        ),
+        (
+            r#"{"n": 2, "P": [[1, 0], [0, 1]], "q": [0, 0], "b": [1]}"#,
+            "A is missing",
+        ),
+    ] {
+        let doc = qp_dual::json::parse_str(text).unwrap();
+        let problems = doc.problems();
+        let err = problems[0].problem.as_ref().unwrap_err();
+        assert!(err.message.contains(key), "{}", err.message);
+    }
+}
