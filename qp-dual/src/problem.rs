@@ -167,13 +167,24 @@ fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
     let scale = (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()));
     let tol = SYMMETRY_TOLERANCE * scale;
     // Fast path: the sum of squared differences bounds the largest one.
-    let mut sum = 0.0f64;
+    // Four independent sums: one running sum would wait on every add's latency.
+    let mut acc = [0.0f64; 4];
     for i in 0..n {
-        for j in 0..i {
-            let d = p[i * n + j] - p[j * n + i];
-            sum += d * d;
+        let row = &p[i * n..i * n + i];
+        let mut j = 0;
+        while j + 4 <= i {
+            for k in 0..4 {
+                let d = row[j + k] - p[(j + k) * n + i];
+                acc[k] += d * d;
+            }
+            j += 4;
+        }
+        for j in j..i {
+            let d = row[j] - p[j * n + i];
+            acc[0] += d * d;
         }
     }
+    let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     // Only while tol^2 neither underflows nor overflows: else the squares can hide a
     // difference (1e-300 squares to 0, 1e300 to inf = tol^2).
     if (tol * tol).is_normal() && sum <= tol * tol {
