@@ -25,8 +25,13 @@ fn has_upper(v: f64) -> bool {
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+/// The 2-norm, scaled so that entries near 1e-300 or 1e300 neither underflow nor overflow.
 fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
+    let m = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * a.iter().map(|v| (v / m) * (v / m)).sum::<f64>().sqrt()
 }
 fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
     &m[i * n..(i + 1) * n]
@@ -381,7 +386,8 @@ pub const ROUNDING_CERTIFICATE: &str = "D2: ";
 /// defect D3 when the data spans more than 1e150 in magnitude, README.md).
 pub const OVERFLOW_CERTIFICATE: &str = "D3: ";
 
-/// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`.
+/// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`
+/// (infinite when an entry is below 1e-290).
 pub fn magnitude_span(prob: &Problem) -> f64 {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for &v in prob.p.iter().chain(prob.q).chain(prob.a).chain(prob.c) {
@@ -391,10 +397,13 @@ pub fn magnitude_span(prob: &Problem) -> f64 {
             hi = hi.max(a);
         }
     }
-    if hi > 0.0 {
-        hi / lo
-    } else {
+    if hi == 0.0 {
         1.0
+    } else if lo < 1e-290 {
+        // Near or below the subnormal range no relative precision is left.
+        f64::INFINITY
+    } else {
+        hi / lo
     }
 }
 
