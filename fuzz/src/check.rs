@@ -37,6 +37,60 @@ fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
     &m[i * n..(i + 1) * n]
 }
 
+/// The rounding allowance of the solver's primal tests (`x_size` in active_set.rs),
+/// relative to the size of the unconstrained minimum.
+pub const ROUNDING: f64 = 1e3 * f64::EPSILON;
+
+/// `|P^-1 q|`, the unconstrained minimum's size, by a Cholesky factorization of `P` (of
+/// `P + rho I`, `rho = proximal * max P_ii`, when `P` is only semidefinite, as
+/// `Settings::proximal` describes). Infinite when neither factors.
+pub fn unconstrained_size(prob: &Problem, settings: &Settings) -> f64 {
+    let n = prob.n;
+    let dmax = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
+    for shift in [0.0, settings.proximal * dmax] {
+        let mut l = prob.p.to_vec();
+        let mut ok = true;
+        for j in 0..n {
+            let mut d = l[j * n + j] + shift;
+            for k in 0..j {
+                d -= l[j * n + k] * l[j * n + k];
+            }
+            if !(d > settings.pivot_tolerance * dmax) {
+                ok = false;
+                break;
+            }
+            let d = d.sqrt();
+            l[j * n + j] = d;
+            for i in j + 1..n {
+                let mut v = l[i * n + j];
+                for k in 0..j {
+                    v -= l[i * n + k] * l[j * n + k];
+                }
+                l[i * n + j] = v / d;
+            }
+        }
+        if !ok {
+            continue;
+        }
+        // L L' x = -q.
+        let mut y: Vec<f64> = prob.q.iter().map(|v| -v).collect();
+        for i in 0..n {
+            for k in 0..i {
+                y[i] -= l[i * n + k] * y[k];
+            }
+            y[i] /= l[i * n + i];
+        }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                y[i] -= l[k * n + i] * y[k];
+            }
+            y[i] /= l[i * n + i];
+        }
+        return norm(&y);
+    }
+    f64::INFINITY
+}
+
 /// Whether the data is valid input, by the rules of `Problem::validate` (lengths assumed
 /// right): `Some(reason)` when it is not.
 pub fn invalid_reason(prob: &Problem, warm: &[Constraint]) -> Option<String> {
@@ -185,10 +239,12 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
         ));
     }
 
-    // Primal feasibility, side by side.
+    // Primal feasibility, side by side, with the solver's rounding allowance: |x| plus
+    // `1e3 eps / primal_tolerance` times the size of the unconstrained minimum.
     let xn = norm(x);
     let ptol = SLACK * settings.primal_tolerance;
-    let violated = |viol: f64, side: f64, rn: f64| viol > ptol * (side.abs() + rn * xn);
+    let x_size = xn + ROUNDING / settings.primal_tolerance * unconstrained_size(prob, settings);
+    let violated = |viol: f64, side: f64, rn: f64| viol > ptol * (side.abs() + rn * x_size);
     for i in 0..prob.me() {
         let (v, s, rn) = side_of(prob, x, Constraint::Equality(i));
         if violated((v - s).abs(), s, rn) {
@@ -227,7 +283,10 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     // |x|, as a row through x = 0 is only as exact as the cancellation that put x there.
     let pmax = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let xn_data = xn + if pmax > 0.0 { qmax / pmax } else { 0.0 };
+    let xn_data = (xn + if pmax > 0.0 { qmax / pmax } else { 0.0 }).max(x_size);
+    // With entries below 1e-290 the products with x underflow and "at its side" has no
+    // relative meaning: the active rows are then not held to their sides.
+    let precise = magnitude_span(prob).is_finite();
     let mut listed_eq = vec![false; prob.me()];
     let mut listed_ineq = vec![false; prob.mi()];
     let mut listed_bound = vec![false; n];
@@ -260,7 +319,9 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             ));
         }
         let (v, s, _) = side_of(prob, x, c);
-        let at_side = if matches!(c, Constraint::BoundLower(_) | Constraint::BoundUpper(_)) {
+        let at_side = if !precise {
+            true
+        } else if matches!(c, Constraint::BoundLower(_) | Constraint::BoundUpper(_)) {
             // An active bound holds exactly (Solution's docs).
             v == s
         } else {
@@ -379,11 +440,11 @@ pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
 }
 
 /// Prefix of the message of a certificate whose support value is at rounding level
-/// (known defect D2, README.md).
+/// (the class of defect D2, README.md).
 pub const ROUNDING_CERTIFICATE: &str = "D2: ";
 
-/// Prefix of the message of a certificate whose `A'y + C'y + y_b` is not zero (known
-/// defect D3 when the data spans more than 1e150 in magnitude, README.md).
+/// Prefix of the message of a certificate whose `A'y + C'y + y_b` is not zero
+/// (the class of defect D3, README.md).
 pub const OVERFLOW_CERTIFICATE: &str = "D3: ";
 
 /// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`
@@ -407,12 +468,12 @@ pub fn magnitude_span(prob: &Problem) -> f64 {
     }
 }
 
-/// Prefix of the message of an iteration count above the documented cap (known defect D5
-/// while within the proximal loop's 500 outer steps, README.md).
+/// Prefix of the message of an iteration count above the documented cap (the class of
+/// defect D5, README.md).
 pub const CAP_EXCEEDED: &str = "D5: ";
 
-/// Prefix of the message of an Optimal with a NaN or infinite entry (known defect D6 when
-/// the data's magnitudes span more than 1e150, README.md).
+/// Prefix of the message of an Optimal with a NaN or infinite entry (the class of
+/// defect D6, README.md).
 pub const NOT_FINITE: &str = "D6: ";
 
 /// The kind of outcome, for comparing front-ends.

@@ -15,31 +15,25 @@ use qp_dual::{
     WarmStart,
 };
 
-/// Inputs that hit a defect already reported and not yet fixed in qp-dual's algorithm
-/// (README.md, "Known open defects"): the targets skip them so that a fuzz run looks for
-/// new ones. `QP_FUZZ_ALL=1` turns the skipping off (to check whether a fix has landed).
-pub fn known_defect(prob: &Problem) -> Option<&'static str> {
+/// Inputs that hit a defect already reported and not yet fixed (README.md, "Defects
+/// found"): the targets skip them so that a run looks for new ones. Empty: D1 (`me > n`
+/// panicked) was the one entry, fixed in b6084e3. `QP_FUZZ_ALL=1` turns skipping off.
+pub fn known_defect(_prob: &Problem) -> Option<&'static str> {
     if std::env::var_os("QP_FUZZ_ALL").is_some() {
         return None;
-    }
-    // D1: more equality rows than variables panics in add_equalities (slice index past the
-    // R buffer once n equalities are in).
-    if prob.me() > prob.n {
-        return Some("D1: me > n");
     }
     None
 }
 
 /// Whether a failed check is a known open defect (skipped unless `QP_FUZZ_ALL` is set).
-pub fn known_failure(prob: &Problem, message: &str) -> bool {
+/// Empty: D2, D3, D5 and D6 (messages tagged with the `check` prefixes) were fixed in
+/// b6084e3. To skip a class while it is open, match its prefix here, for instance
+/// `message.starts_with(check::CAP_EXCEEDED)`.
+pub fn known_failure(_prob: &Problem, _message: &str) -> bool {
     if std::env::var_os("QP_FUZZ_ALL").is_some() {
         return false;
     }
-    message.starts_with(check::ROUNDING_CERTIFICATE)
-        || ((message.starts_with(check::OVERFLOW_CERTIFICATE)
-            || message.starts_with(check::NOT_FINITE))
-            && check::magnitude_span(prob) > 1e150)
-        || message.starts_with(check::CAP_EXCEEDED)
+    false
 }
 
 /// Panics (so libFuzzer keeps the input) with the problem as qp-json when a check fails.
