@@ -237,7 +237,11 @@ pub struct Settings {
     /// `10 * (me + mi + 2 n) + 100`.
     pub max_iterations: Option<usize>,
     /// A row side counts as violated when it is off by more than
-    /// `primal_tolerance * (|bound| + |row|_2 |x|_2)`.
+    /// `primal_tolerance * (|bound| + |row|_2 x_size)`, where
+    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) |P^-1 q|_2`: the second term is a
+    /// rounding allowance of `1e3 eps |P^-1 q|`, since every iterate is computed by
+    /// cancellation from quantities the size of the unconstrained minimum. The final check
+    /// uses the same test.
     pub primal_tolerance: f64,
     /// A row is linearly dependent on the active rows when its part outside their span is
     /// below `dependency_tolerance` of its length (both in the metric of `P^-1`).
