@@ -31,11 +31,11 @@ fn solver_for(o: &Owned) -> DynSolver {
 /// Solves and asserts Optimal with KKT at `tol`; returns x and the multipliers.
 fn optimal(o: &Owned, tol: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut s = solver_for(o);
-    let sol = match s.solve(&o.view()) {
+    let sol = match s.solve(&o.as_problem()) {
         Ok(sol) => sol,
         Err(e) => panic!("expected optimal, got {e:?}"),
     };
-    check_kkt(&o.view(), &sol, tol).unwrap();
+    check_kkt(&o.as_problem(), &sol, tol).unwrap();
     (
         sol.x.to_vec(),
         sol.y_eq.to_vec(),
@@ -47,13 +47,13 @@ fn optimal(o: &Owned, tol: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
 /// Solves and asserts Infeasible (at `row` when given) with a valid certificate.
 fn infeasible(o: &Owned, row: Option<Constraint>) {
     let mut s = solver_for(o);
-    let r = s.solve(&o.view()).map(|_| ());
+    let r = s.solve(&o.as_problem()).map(|_| ());
     match (r, row) {
         (Err(SolveError::Infeasible { row: got }), Some(want)) => assert_eq!(got, want),
         (Err(SolveError::Infeasible { .. }), None) => {}
         (other, _) => panic!("expected infeasible, got {other:?}"),
     }
-    check_certificate(&o.view(), &s.solution()).unwrap();
+    check_certificate(&o.as_problem(), &s.solution()).unwrap();
 }
 
 fn close(a: &[f64], b: &[f64], rel: f64) -> bool {
@@ -86,8 +86,8 @@ fn condition_numbers_to_1e10() {
                 },
             );
             let mut s = solver_for(&o);
-            match s.solve(&o.view()) {
-                Ok(sol) => check_kkt(&o.view(), &sol, 1e-8)
+            match s.solve(&o.as_problem()) {
+                Ok(sol) => check_kkt(&o.as_problem(), &sol, 1e-8)
                     .unwrap_or_else(|e| panic!("cond {cond:e} seed {seed}: {e}")),
                 Err(SolveError::Inaccurate { .. }) if cond > 1e6 => inaccurate += 1,
                 Err(e) => panic!("cond {cond:e} seed {seed}: {e:?}"),
@@ -318,9 +318,9 @@ fn nearly_parallel_consistent_rows() {
             ..o.clone()
         };
         let mut s = solver_for(&e);
-        match s.solve(&e.view()) {
+        match s.solve(&e.as_problem()) {
             Ok(sol) => {
-                check_kkt(&e.view(), &sol, 1e-9).unwrap();
+                check_kkt(&e.as_problem(), &sol, 1e-9).unwrap();
                 assert!((sol.x[0] - 1.0).abs() < 1e-9, "a {a:e}: {:?}", sol.x);
             }
             Err(err) => panic!("a {a:e}: equalities: {err:?}"),
@@ -347,7 +347,7 @@ fn nearly_parallel_inconsistent_rows() {
             ..Owned::default()
         };
         let mut s = solver_for(&o);
-        let r = s.solve(&o.view()).map(|sol| sol.x.to_vec());
+        let r = s.solve(&o.as_problem()).map(|sol| sol.x.to_vec());
         assert!(
             s.solution().iterations <= 10,
             "a {a:e}: {} iterations",
@@ -355,7 +355,7 @@ fn nearly_parallel_inconsistent_rows() {
         );
         match r {
             Ok(x) => {
-                check_kkt(&o.view(), &s.solution(), 1e-8).unwrap();
+                check_kkt(&o.as_problem(), &s.solution(), 1e-8).unwrap();
                 assert!(x[1] < -0.4 / a.tan(), "a {a:e}: {x:?}");
             }
             Err(SolveError::Infeasible { .. }) => {
@@ -363,7 +363,7 @@ fn nearly_parallel_inconsistent_rows() {
                     a < 1e-6,
                     "a {a:e}: the rows are independent, expected optimal"
                 );
-                check_certificate(&o.view(), &s.solution()).unwrap();
+                check_certificate(&o.as_problem(), &s.solution()).unwrap();
             }
             Err(e) => panic!("a {a:e}: {e:?}"),
         }
@@ -393,9 +393,9 @@ fn fan_of_nearly_parallel_rows_through_one_point() {
         };
         let mut s = solver_for(&o);
         let sol = s
-            .solve(&o.view())
+            .solve(&o.as_problem())
             .unwrap_or_else(|e| panic!("a {a:e}: {e:?}"));
-        check_kkt(&o.view(), &sol, 1e-8).unwrap();
+        check_kkt(&o.as_problem(), &sol, 1e-8).unwrap();
         assert!(sol.active_set.len() <= 2);
     }
 }
@@ -578,8 +578,8 @@ fn warm_start_list_longer_than_n() {
         active_set: InitialActiveSet::Given(&list),
     };
     let mut s = solver_for(&o);
-    let sol = s.solve_warm(&o.view(), &warm).unwrap();
-    check_kkt(&o.view(), &sol, 1e-9).unwrap();
+    let sol = s.solve_warm(&o.as_problem(), &warm).unwrap();
+    check_kkt(&o.as_problem(), &sol, 1e-9).unwrap();
     assert!(sol.active_set.len() <= 2, "{:?}", sol.active_set);
     assert!(close(sol.x, &x_cold, 1e-12));
 
@@ -666,9 +666,9 @@ fn warm_start_list_of_contradictory_rows() {
         active_set: InitialActiveSet::Given(&list),
     };
     let mut s = solver_for(&o);
-    let r = s.solve_warm(&o.view(), &warm).map(|_| ());
+    let r = s.solve_warm(&o.as_problem(), &warm).map(|_| ());
     assert!(matches!(r, Err(SolveError::Infeasible { .. })), "{r:?}");
-    check_certificate(&o.view(), &s.solution()).unwrap();
+    check_certificate(&o.as_problem(), &s.solution()).unwrap();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -694,7 +694,7 @@ fn asymmetry_is_found_at_the_ends_of_the_exponent_range() {
             ..Owned::default()
         };
         let mut s = solver_for(&o);
-        match s.solve(&o.view()) {
+        match s.solve(&o.as_problem()) {
             Err(SolveError::InvalidInput(e)) => {
                 assert_eq!(
                     (e.field, e.index, e.kind),
@@ -750,7 +750,7 @@ fn proximal_loop_respects_the_iteration_cap() {
         ..Owned::default()
     };
     let mut s = solver_for(&o);
-    let _ = s.solve(&o.view());
+    let _ = s.solve(&o.as_problem());
     assert!(
         s.solution().iterations <= 140,
         "{}",

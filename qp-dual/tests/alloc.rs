@@ -89,8 +89,8 @@ fn solves_allocate_nothing() {
         for (qp, o) in fixed.iter().zip(&problems) {
             solved += fixed_solver.solve(qp).is_ok() as usize;
             solved += fixed_solver.solve_warm(qp, &warm).is_ok() as usize;
-            solved += dyn_solver.solve(&o.view()).is_ok() as usize;
-            solved += dyn_solver.solve_warm(&o.view(), &warm).is_ok() as usize;
+            solved += dyn_solver.solve(&o.as_problem()).is_ok() as usize;
+            solved += dyn_solver.solve_warm(&o.as_problem(), &warm).is_ok() as usize;
         }
         // Error paths too.
         let mut bad = fixed[0].clone();

@@ -23,14 +23,14 @@ fn eye(n: usize) -> Vec<f64> {
 
 fn solve(owned: &Owned) -> (DynSolver, Result<(), SolveError>) {
     let mut s = DynSolver::new(owned.n, owned.b.len(), owned.l.len());
-    let r = s.solve(&owned.view()).map(|_| ());
+    let r = s.solve(&owned.as_problem()).map(|_| ());
     (s, r)
 }
 
 fn expect_infeasible(owned: &Owned, row: Constraint) {
     let (s, r) = solve(owned);
     assert_eq!(r, Err(SolveError::Infeasible { row }), "status");
-    check_certificate(&owned.view(), &s.solution()).unwrap();
+    check_certificate(&owned.as_problem(), &s.solution()).unwrap();
 }
 
 #[test]
@@ -49,7 +49,7 @@ fn contradictory_rows_are_infeasible_with_certificate() {
     };
     let (s, r) = solve(&owned);
     assert!(matches!(r, Err(SolveError::Infeasible { .. })), "{r:?}");
-    check_certificate(&owned.view(), &s.solution()).unwrap();
+    check_certificate(&owned.as_problem(), &s.solution()).unwrap();
 }
 
 #[test]
@@ -82,7 +82,7 @@ fn consistent_dependent_equalities_are_solved_with_zero_multiplier() {
     let sol = s.solution();
     assert!((sol.x[0] - 0.5).abs() < 1e-12 && (sol.x[1] - 0.5).abs() < 1e-12);
     assert_eq!(sol.y_eq[1], 0.0, "the redundant row carries no multiplier");
-    check_kkt(&owned.view(), &sol, 1e-10).unwrap();
+    check_kkt(&owned.as_problem(), &sol, 1e-10).unwrap();
 }
 
 #[test]
@@ -101,7 +101,7 @@ fn equality_and_identical_inequality_row() {
     };
     let (s, r) = solve(&owned);
     r.unwrap();
-    check_kkt(&owned.view(), &s.solution(), 1e-10).unwrap();
+    check_kkt(&owned.as_problem(), &s.solution(), 1e-10).unwrap();
     assert!((s.solution().x[0] - 0.5).abs() < 1e-12);
     owned.l = vec![2.0];
     owned.u = vec![INF];
@@ -111,7 +111,7 @@ fn equality_and_identical_inequality_row() {
     owned.u = vec![1.0];
     let (s, r) = solve(&owned);
     r.unwrap();
-    check_kkt(&owned.view(), &s.solution(), 1e-10).unwrap();
+    check_kkt(&owned.as_problem(), &s.solution(), 1e-10).unwrap();
 }
 
 #[test]
@@ -196,7 +196,7 @@ fn tiny_hessian_is_still_positive_definite() {
         "{:?}",
         sol.x
     );
-    check_kkt(&owned.view(), &sol, 1e-9).unwrap();
+    check_kkt(&owned.as_problem(), &sol, 1e-9).unwrap();
 }
 
 fn base() -> Owned {
@@ -216,7 +216,7 @@ fn base() -> Owned {
 
 fn expect_invalid(owned: &Owned, field: Field, index: usize, kind: InputErrorKind) {
     let mut s = DynSolver::new(4, 4, 4);
-    match s.solve(&owned.view()) {
+    match s.solve(&owned.as_problem()) {
         Err(SolveError::InvalidInput(e)) => {
             assert_eq!((e.field, e.index, e.kind), (field, index, kind), "{e}");
             // The message names the array.
@@ -230,7 +230,7 @@ fn expect_invalid(owned: &Owned, field: Field, index: usize, kind: InputErrorKin
 fn every_invalid_input_is_named() {
     use InputErrorKind::*;
     let nan = f64::NAN;
-    base().view().validate(true).unwrap();
+    base().as_problem().validate(true).unwrap();
     type Case<'a> = (Box<dyn Fn(&mut Owned) + 'a>, Field, usize, InputErrorKind);
     let cases: Vec<Case> = vec![
         (Box::new(|o| o.p[3] = nan), Field::P, 3, NotFinite),
@@ -327,7 +327,7 @@ fn every_invalid_input_is_named() {
     // Larger than the workspace.
     let mut s = DynSolver::new(1, 1, 1);
     assert!(matches!(
-        s.solve(&base().view()),
+        s.solve(&base().as_problem()),
         Err(SolveError::InvalidInput(e)) if e.kind == TooLarge { expected: 1, got: 2 }
     ));
     // A warm start naming a row that does not exist.
@@ -337,7 +337,7 @@ fn every_invalid_input_is_named() {
         active_set: InitialActiveSet::Given(&[Constraint::IneqUpper(3)]),
     };
     assert!(matches!(
-        s.solve_warm(&base().view(), &warm),
+        s.solve_warm(&base().as_problem(), &warm),
         Err(SolveError::InvalidInput(e)) if e.field == Field::ActiveSet && e.kind == NoSuchRow
     ));
 }
@@ -366,7 +366,7 @@ fn warm_starts_give_the_cold_answer() {
         };
         let (mut owned, _) = random_problem(&mut rng, s);
         let mut solver = DynSolver::new(10, 3, 14);
-        solver.solve(&owned.view()).unwrap();
+        solver.solve(&owned.as_problem()).unwrap();
         // Perturb everything but P (and keep the problem feasible around the same x0 by
         // widening the sides a little).
         for v in owned.q.iter_mut() {
@@ -376,7 +376,7 @@ fn warm_starts_give_the_cold_answer() {
             *lo -= rng.range(0.0, 0.1);
             *hi += rng.range(0.0, 0.1);
         }
-        let prob = owned.view();
+        let prob = owned.as_problem();
         let mut cold = DynSolver::new(10, 3, 14);
         let x_cold = cold.solve(&prob).unwrap().x.to_vec();
         for warm in [
@@ -493,7 +493,7 @@ fn more_active_rows_than_variables() {
     let sol = s.solution();
     assert!(sol.x.iter().all(|v| v.abs() < 1e-12), "{:?}", sol.x);
     assert!(sol.active_set.len() <= 2);
-    check_kkt(&owned.view(), &sol, 1e-9).unwrap();
+    check_kkt(&owned.as_problem(), &sol, 1e-9).unwrap();
 }
 
 /// A row nearly parallel to an active one (angle 1e-12): treated as dependent, so the answer
@@ -516,7 +516,7 @@ fn nearly_dependent_row_is_rejected_without_looping() {
         "{} iterations",
         s.solution().iterations
     );
-    check_certificate(&owned.view(), &s.solution()).unwrap();
+    check_certificate(&owned.as_problem(), &s.solution()).unwrap();
 }
 
 #[test]
@@ -535,7 +535,7 @@ fn duplicated_rows() {
     r.unwrap();
     let sol = s.solution();
     assert!((sol.x[0] - 1.0).abs() < 1e-12 && (sol.x[1] - 1.0).abs() < 1e-12);
-    check_kkt(&owned.view(), &sol, 1e-10).unwrap();
+    check_kkt(&owned.as_problem(), &sol, 1e-10).unwrap();
     assert_eq!(sol.active_set.len(), 1);
 }
 
@@ -584,11 +584,11 @@ fn iteration_cap_is_reported() {
         },
     );
     let mut s = DynSolver::new(20, 2, 40);
-    let iters = s.solve(&owned.view()).unwrap().iterations;
+    let iters = s.solve(&owned.as_problem()).unwrap().iterations;
     assert!(iters > 3);
     s.settings.max_iterations = Some(3);
     assert_eq!(
-        s.solve(&owned.view()).unwrap_err(),
+        s.solve(&owned.as_problem()).unwrap_err(),
         SolveError::MaxIterations { iterations: 3 }
     );
 }

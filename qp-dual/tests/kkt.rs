@@ -40,7 +40,7 @@ proptest! {
     fn random_feasible_problems_satisfy_kkt((seed, s) in shape()) {
         let mut rng = Rng(seed);
         let (owned, x0) = random_problem(&mut rng, s);
-        let prob = owned.view();
+        let prob = owned.as_problem();
         let mut solver = DynSolver::new(s.n, s.me, s.mi);
         let sol = solver.solve(&prob);
         let sol = match sol {
@@ -75,7 +75,7 @@ fn generated_problems_have_active_inequalities() {
         };
         let (owned, _) = random_problem(&mut rng, s);
         let mut solver = DynSolver::new(12, 4, 16);
-        let sol = solver.solve(&owned.view()).unwrap();
+        let sol = solver.solve(&owned.as_problem()).unwrap();
         total_ineq_active += sol.active_set.iter().filter(|c| !c.is_equality()).count();
         total_iters += sol.iterations;
     }

@@ -150,9 +150,9 @@ fn planted_optima_runtime_sized() {
         let pl = plant(&mut rng, n, me, mi, active, bounds_active, cond);
         let mut s = DynSolver::new(n, me, mi);
         let sol = s
-            .solve(&pl.owned.view())
+            .solve(&pl.owned.as_problem())
             .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
-        check_kkt(&pl.owned.view(), &sol, 1e-8).unwrap();
+        check_kkt(&pl.owned.as_problem(), &sol, 1e-8).unwrap();
         assert_eq!(
             sol.active_set.len(),
             me + active + bounds_active,
@@ -208,7 +208,7 @@ fn planted_optima_fixed_size_12_6_8() {
             &format!("trial {trial}"),
         );
         let mut dynamic = DynSolver::new(12, 6, 8);
-        let dsol = dynamic.solve(&o.view()).unwrap();
+        let dsol = dynamic.solve(&o.as_problem()).unwrap();
         assert_eq!(sol.x, dsol.x, "one algorithm: identical results");
         assert_eq!(sol.iterations, dsol.iterations);
     }

@@ -4,37 +4,9 @@
 
 use qp_dual::{Problem, Solution, INFINITY_BOUND};
 
-/// Row-major owned problem data.
-#[derive(Clone, Debug, Default)]
-pub struct Owned {
-    pub n: usize,
-    pub p: Vec<f64>,
-    pub q: Vec<f64>,
-    pub a: Vec<f64>,
-    pub b: Vec<f64>,
-    pub c: Vec<f64>,
-    pub l: Vec<f64>,
-    pub u: Vec<f64>,
-    pub lb: Vec<f64>,
-    pub ub: Vec<f64>,
-}
-
-impl Owned {
-    pub fn view(&self) -> Problem<'_> {
-        Problem {
-            n: self.n,
-            p: &self.p,
-            q: &self.q,
-            a: &self.a,
-            b: &self.b,
-            c: &self.c,
-            l: &self.l,
-            u: &self.u,
-            lb: &self.lb,
-            ub: &self.ub,
-        }
-    }
-}
+/// Row-major owned problem data: the crate's own `DenseProblem`.
+#[cfg(feature = "alloc")]
+pub use qp_dual::DenseProblem as Owned;
 
 pub fn objective(prob: &Problem, x: &[f64]) -> f64 {
     let n = prob.n;
@@ -313,6 +285,7 @@ pub struct Shape {
     pub cond: f64,
 }
 
+#[cfg(feature = "alloc")]
 /// A random strictly convex QP that `x0` (returned) satisfies: equalities through `x0`,
 /// inequality rows of all kinds (lower only, upper only, two-sided, some tight at `x0`),
 /// bounds around `x0`, and a linear term that pulls the unconstrained minimum far away so
