@@ -42,8 +42,9 @@ pub(crate) struct State {
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
-    /// `|P^-1 q|`, the size of the unconstrained minimum: the scale of the rounding errors
-    /// in every iterate (see `Work::x_size`).
+    /// The largest `|x|` of this solve's iterates: every iterate is computed by cancellation
+    /// from quantities of that size, so it sets the scale of their rounding errors (see
+    /// `Work::x_size`).
     pub x_scale: f64,
     /// Whether any bound of the current problem is finite.
     pub finite_bounds: bool,
@@ -201,7 +202,8 @@ impl<D: Dim> Work<'_, D> {
                     return Err(not_convex(failed));
                 }
                 // Semidefinite up to rounding, or truly indefinite?
-                let probe = 100.0 * n as f64 * f64::EPSILON * scale;
+                // The probe shift must clear the pivot tolerance for a semidefinite P.
+                let probe = (100.0 * n as f64 * f64::EPSILON).max(10.0 * tol) * scale;
                 cholesky(self.dim, prob.p, probe, self.chol, tol)
                     .map_err(|_| not_convex(failed))?;
                 let rho = settings.proximal * scale;
@@ -338,11 +340,7 @@ impl<D: Dim> Work<'_, D> {
         for i in 0..prob.mi() {
             self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
-        // |P^-1 q| (x is scratch here; phase 1 overwrites it).
-        self.x[..n].copy_from_slice(&prob.q[..n]);
-        forward_solve(self.dim, self.chol, self.x);
-        backward_solve(self.dim, self.chol, self.x);
-        self.state.x_scale = norm2(&self.x[..n]);
+        self.state.x_scale = 0.0;
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
             prob.has_bounds() && (0..n).any(|j| has_lower(prob.lb[j]) || has_upper(prob.ub[j]));
@@ -357,7 +355,10 @@ impl<D: Dim> Work<'_, D> {
         cap: usize,
     ) -> Result<(), SolveError> {
         let n = self.n();
-        while let Some(p) = self.most_violated(prob, settings) {
+        while let Some(p) = {
+            self.track_scale();
+            self.most_violated(prob, settings)
+        } {
             self.ensure_j();
             // Multiplier the entering row has gathered so far.
             let mut u_p = 0.0;
@@ -693,6 +694,7 @@ impl<D: Dim> Work<'_, D> {
         prob: &Problem,
         settings: &Settings,
     ) -> Result<(), SolveError> {
+        self.track_scale();
         let xnorm = self.x_size(settings, norm2(&self.x[..self.n()]));
         for i in 0..prob.me() {
             if self.eq_flags[i] & SKIPPED == 0 {
@@ -945,12 +947,22 @@ impl<D: Dim> Work<'_, D> {
     }
 
     /// The size of `x` the primal tolerances use: `|x|` plus a rounding allowance of
-    /// `ROUNDING / primal_tolerance` times the unconstrained minimum's size, since every
-    /// iterate is computed by cancellation from quantities of that size. A row side then
-    /// counts as violated beyond `primal_tolerance * (|side| + |row| x_size)`.
+    /// `ROUNDING / primal_tolerance` times the largest iterate so far, since every iterate
+    /// is computed by cancellation from quantities of that size. A row side then counts as
+    /// violated beyond `primal_tolerance * (|side| + |row| x_size)`. (Not `|P^-1 q|`: for a
+    /// nearly singular `P` that is huge while the iterates are not, and the allowance would
+    /// then accept anything.)
     #[inline]
     fn x_size(&self, settings: &Settings, xnorm: f64) -> f64 {
         xnorm + ROUNDING / settings.primal_tolerance.max(f64::MIN_POSITIVE) * self.state.x_scale
+    }
+
+    /// Keeps `x_scale` at the largest iterate norm so far.
+    fn track_scale(&mut self) {
+        let xnorm = norm2(&self.x[..self.n()]);
+        if xnorm > self.state.x_scale {
+            self.state.x_scale = xnorm;
+        }
     }
 
     /// `n_c' x` for the GI normal of `c`.

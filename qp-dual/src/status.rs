@@ -238,18 +238,20 @@ pub struct Settings {
     pub max_iterations: Option<usize>,
     /// A row side counts as violated when it is off by more than
     /// `primal_tolerance * (|bound| + |row|_2 x_size)`, where
-    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) |P^-1 q|_2`: the second term is a
-    /// rounding allowance of `1e3 eps |P^-1 q|`, since every iterate is computed by
-    /// cancellation from quantities the size of the unconstrained minimum. The final check
+    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) max_k |x_k|_2`: the second term is a
+    /// rounding allowance of `1e3 eps` times the largest iterate of the solve, since every
+    /// iterate is computed by cancellation from quantities of that size. The final check
     /// uses the same test.
     pub primal_tolerance: f64,
     /// A row is linearly dependent on the active rows when its part outside their span is
     /// below `dependency_tolerance` of its length (both in the metric of `P^-1`).
     pub dependency_tolerance: f64,
-    /// Cholesky pivots below `pivot_tolerance * max |P_ii|` mean "not positive definite".
+    /// Cholesky pivots below `pivot_tolerance * max |P_ii|` mean "not positive definite"
+    /// (condition numbers beyond about `1 / pivot_tolerance` are treated as singular, and go
+    /// to the proximal loop if semidefinite).
     pub pivot_tolerance: f64,
     /// Positive semidefinite `P`: when the Cholesky factorization of `P` fails but that of
-    /// `P + 100 n eps max|P_ii| I` succeeds (so `P` is semidefinite up to rounding), solve by
+    /// `P + max(100 n eps, 10 pivot_tolerance) max|P_ii| I` succeeds (so `P` is semidefinite up to rounding), solve by
     /// the proximal-point outer loop with `rho = proximal * max |P_ii|`: each outer step
     /// solves with `P + rho I` and `q - rho x_k`, warm-started, until `x` stops moving. The
     /// final KKT check is on the original problem. `0` turns this off (`NotConvex` instead).
@@ -267,7 +269,7 @@ impl Default for Settings {
             max_iterations: None,
             primal_tolerance: 1e-9,
             dependency_tolerance: 1e-10,
-            pivot_tolerance: 1e-14,
+            pivot_tolerance: 1e-12,
             proximal: 1e-6,
             verify: true,
             kkt_tolerance: 1e-8,

@@ -757,3 +757,35 @@ fn proximal_loop_respects_the_iteration_cap() {
         s.solution().iterations
     );
 }
+
+/// Found by the fuzzer in CI: a `P` singular to rounding (pivot -6e-13 against 84) that an
+/// older pivot tolerance let through, with `|P^-1 q| = 2e14`; a rounding allowance scaled by
+/// that size then accepted bounds violated by 1. The bounds force `x = (0, 1, 1)`, which the
+/// equality `2.625 x0 + x1 + x2 = 0` cannot meet. Expected: Infeasible, with a certificate.
+#[test]
+fn nearly_singular_hessian_does_not_widen_the_tolerance() {
+    let o = Owned {
+        n: 3,
+        p: vec![
+            37.515625,
+            43.2578125,
+            43.2578125,
+            43.2578125,
+            49.9859855426452,
+            47.9564316181239,
+            43.2578125,
+            47.9564316181239,
+            84.39453125,
+        ],
+        q: vec![-0.2313725490196078, -0.0625, 0.0],
+        a: vec![2.625, 1.0, 1.0, 2.625, 1.0, 1.0],
+        b: vec![0.0, 0.0],
+        lb: vec![0.0, 1.0, 1.0],
+        ub: vec![0.0, 1.0, 1.0],
+        ..Owned::default()
+    };
+    let mut s = DynSolver::new(3, 2, 0);
+    let r = s.solve(&o.as_problem()).map(|_| ());
+    assert!(matches!(r, Err(SolveError::Infeasible { .. })), "{r:?}");
+    check_certificate(&o.as_problem(), &s.solution()).unwrap();
+}
