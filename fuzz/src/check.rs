@@ -41,54 +41,17 @@ fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
 /// relative to the size of the unconstrained minimum.
 pub const ROUNDING: f64 = 1e3 * f64::EPSILON;
 
-/// `|P^-1 q|`, the unconstrained minimum's size, by a Cholesky factorization of `P` (of
-/// `P + rho I`, `rho = proximal * max P_ii`, when `P` is only semidefinite, as
-/// `Settings::proximal` describes). Infinite when neither factors.
-pub fn unconstrained_size(prob: &Problem, settings: &Settings) -> f64 {
+/// `|q|_inf / max |P_ii|`, the objective's natural length: the scale of the solver's
+/// rounding allowance (`Settings::primal_tolerance`).
+pub fn unconstrained_size(prob: &Problem, _settings: &Settings) -> f64 {
     let n = prob.n;
     let dmax = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
-    for shift in [0.0, settings.proximal * dmax] {
-        let mut l = prob.p.to_vec();
-        let mut ok = true;
-        for j in 0..n {
-            let mut d = l[j * n + j] + shift;
-            for k in 0..j {
-                d -= l[j * n + k] * l[j * n + k];
-            }
-            if !(d > settings.pivot_tolerance * dmax) {
-                ok = false;
-                break;
-            }
-            let d = d.sqrt();
-            l[j * n + j] = d;
-            for i in j + 1..n {
-                let mut v = l[i * n + j];
-                for k in 0..j {
-                    v -= l[i * n + k] * l[j * n + k];
-                }
-                l[i * n + j] = v / d;
-            }
-        }
-        if !ok {
-            continue;
-        }
-        // L L' x = -q.
-        let mut y: Vec<f64> = prob.q.iter().map(|v| -v).collect();
-        for i in 0..n {
-            for k in 0..i {
-                y[i] -= l[i * n + k] * y[k];
-            }
-            y[i] /= l[i * n + i];
-        }
-        for i in (0..n).rev() {
-            for k in i + 1..n {
-                y[i] -= l[k * n + i] * y[k];
-            }
-            y[i] /= l[i * n + i];
-        }
-        return norm(&y);
+    let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if dmax > 0.0 {
+        qmax / dmax
+    } else {
+        0.0
     }
-    f64::INFINITY
 }
 
 /// Whether the data is valid input, by the rules of `Problem::validate` (lengths assumed
@@ -240,7 +203,7 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     }
 
     // Primal feasibility, side by side, with the solver's rounding allowance: |x| plus
-    // `1e3 eps / primal_tolerance` times the size of the unconstrained minimum.
+    // `1e3 eps / primal_tolerance` times the objective's natural length |q| / |P|.
     let xn = norm(x);
     let ptol = SLACK * settings.primal_tolerance;
     let x_size = xn + ROUNDING / settings.primal_tolerance * unconstrained_size(prob, settings);

@@ -42,9 +42,8 @@ pub(crate) struct State {
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
-    /// The largest `|x|` of this solve's iterates: every iterate is computed by cancellation
-    /// from quantities of that size, so it sets the scale of their rounding errors (see
-    /// `Work::x_size`).
+    /// `|q|_inf / max |P_ii|`, the objective's natural length: the size the iterates are
+    /// computed from, so the scale of their rounding errors (see `Work::x_size`).
     pub x_scale: f64,
     /// Whether any bound of the current problem is finite.
     pub finite_bounds: bool,
@@ -340,7 +339,11 @@ impl<D: Dim> Work<'_, D> {
         for i in 0..prob.mi() {
             self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
-        self.state.x_scale = 0.0;
+        // The objective's natural length, |q| / |P|: how far the unconstrained minimum lies
+        // for a well-conditioned P, and so the size the iterates are computed from.
+        let pmax = max_diagonal(self.dim, prob.p);
+        let qmax = prob.q[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        self.state.x_scale = if pmax > 0.0 { qmax / pmax } else { 0.0 };
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
             prob.has_bounds() && (0..n).any(|j| has_lower(prob.lb[j]) || has_upper(prob.ub[j]));
@@ -355,10 +358,7 @@ impl<D: Dim> Work<'_, D> {
         cap: usize,
     ) -> Result<(), SolveError> {
         let n = self.n();
-        while let Some(p) = {
-            self.track_scale();
-            self.most_violated(prob, settings)
-        } {
+        while let Some(p) = self.most_violated(prob, settings) {
             self.ensure_j();
             // Multiplier the entering row has gathered so far.
             let mut u_p = 0.0;
@@ -694,7 +694,6 @@ impl<D: Dim> Work<'_, D> {
         prob: &Problem,
         settings: &Settings,
     ) -> Result<(), SolveError> {
-        self.track_scale();
         let xnorm = self.x_size(settings, norm2(&self.x[..self.n()]));
         for i in 0..prob.me() {
             if self.eq_flags[i] & SKIPPED == 0 {
@@ -947,22 +946,14 @@ impl<D: Dim> Work<'_, D> {
     }
 
     /// The size of `x` the primal tolerances use: `|x|` plus a rounding allowance of
-    /// `ROUNDING / primal_tolerance` times the largest iterate so far, since every iterate
-    /// is computed by cancellation from quantities of that size. A row side then counts as
-    /// violated beyond `primal_tolerance * (|side| + |row| x_size)`. (Not `|P^-1 q|`: for a
-    /// nearly singular `P` that is huge while the iterates are not, and the allowance would
-    /// then accept anything.)
+    /// `ROUNDING / primal_tolerance` times `|q| / |P|`, the length scale the iterates are
+    /// computed from by cancellation. A row side then counts as violated beyond
+    /// `primal_tolerance * (|side| + |row| x_size)`. Neither `|P^-1 q|` nor the largest
+    /// iterate: both blow up for a nearly singular `P` (or in the proximal loop), and the
+    /// allowance would then accept anything (fuzz defects D8, D9).
     #[inline]
     fn x_size(&self, settings: &Settings, xnorm: f64) -> f64 {
         xnorm + ROUNDING / settings.primal_tolerance.max(f64::MIN_POSITIVE) * self.state.x_scale
-    }
-
-    /// Keeps `x_scale` at the largest iterate norm so far.
-    fn track_scale(&mut self) {
-        let xnorm = norm2(&self.x[..self.n()]);
-        if xnorm > self.state.x_scale {
-            self.state.x_scale = xnorm;
-        }
     }
 
     /// `n_c' x` for the GI normal of `c`.

@@ -238,9 +238,9 @@ pub struct Settings {
     pub max_iterations: Option<usize>,
     /// A row side counts as violated when it is off by more than
     /// `primal_tolerance * (|bound| + |row|_2 x_size)`, where
-    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) max_k |x_k|_2`: the second term is a
-    /// rounding allowance of `1e3 eps` times the largest iterate of the solve, since every
-    /// iterate is computed by cancellation from quantities of that size. The final check
+    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) |q|_inf / max|P_ii|`: the second term
+    /// is a rounding allowance of `1e3 eps` times the objective's natural length, since the
+    /// iterates are computed by cancellation from quantities of that size. The final check
     /// uses the same test.
     pub primal_tolerance: f64,
     /// A row is linearly dependent on the active rows when its part outside their span is
