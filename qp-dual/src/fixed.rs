@@ -3,7 +3,9 @@
 use crate::active_set::{solve_with, State, Storage, Work};
 use crate::linalg::Const;
 use crate::problem::Problem;
-use crate::status::{Constraint, Settings, Solution, SolveError, WarmStart};
+use crate::status::{
+    Constraint, Field, InputError, InputErrorKind, Settings, Solution, SolveError, WarmStart,
+};
 
 /// A QP with `N` variables, `ME` equality rows and `MI` two-sided inequality rows, stored in
 /// arrays (rows of matrices are inner arrays). Bounds are on every variable; leave a side at
@@ -39,6 +41,53 @@ impl<const N: usize, const ME: usize, const MI: usize> Default for FixedProblem<
 }
 
 impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
+    /// Copies a slice view whose dimensions are exactly `N`, `ME`, `MI` (empty `lb`/`ub`
+    /// mean no bounds); a wrong length is an [`InputError`] naming the array.
+    ///
+    /// ```
+    /// use qp_dual::{FixedProblem, Problem};
+    /// let view = Problem { n: 1, p: &[2.0], q: &[-2.0], lb: &[0.0], ub: &[0.5], ..Problem::EMPTY };
+    /// let qp = FixedProblem::<1, 0, 0>::from_problem(&view).unwrap();
+    /// assert_eq!(qp.ub, [0.5]);
+    /// assert!(FixedProblem::<2, 0, 0>::from_problem(&view).is_err());
+    /// ```
+    pub fn from_problem(view: &Problem) -> Result<Self, InputError> {
+        let len = |field, got: usize, expected: usize| {
+            if got == expected {
+                Ok(())
+            } else {
+                Err(InputError {
+                    field,
+                    index: 0,
+                    kind: InputErrorKind::WrongLength { expected, got },
+                })
+            }
+        };
+        len(Field::Q, view.n, N)?;
+        len(Field::P, view.p.len(), N * N)?;
+        len(Field::Q, view.q.len(), N)?;
+        len(Field::A, view.a.len(), ME * N)?;
+        len(Field::B, view.b.len(), ME)?;
+        len(Field::C, view.c.len(), MI * N)?;
+        len(Field::L, view.l.len(), MI)?;
+        len(Field::U, view.u.len(), MI)?;
+        let mut qp = Self::default();
+        qp.p.as_flattened_mut().copy_from_slice(view.p);
+        qp.q.copy_from_slice(view.q);
+        qp.a.as_flattened_mut().copy_from_slice(view.a);
+        qp.b.copy_from_slice(view.b);
+        qp.c.as_flattened_mut().copy_from_slice(view.c);
+        qp.l.copy_from_slice(view.l);
+        qp.u.copy_from_slice(view.u);
+        if !(view.lb.is_empty() && view.ub.is_empty()) {
+            len(Field::Lb, view.lb.len(), N)?;
+            len(Field::Ub, view.ub.len(), N)?;
+            qp.lb.copy_from_slice(view.lb);
+            qp.ub.copy_from_slice(view.ub);
+        }
+        Ok(qp)
+    }
+
     /// The same data as the slice view the algorithm reads.
     pub fn as_problem(&self) -> Problem<'_> {
         Problem {

@@ -58,25 +58,7 @@ fn solves_allocate_nothing() {
     let problems: Vec<_> = (0..20).map(|_| random_problem(&mut rng, s).0).collect();
     let fixed: Vec<FixedProblem<12, 6, 8>> = problems
         .iter()
-        .map(|o| {
-            let mut qp = FixedProblem::default();
-            for i in 0..12 {
-                qp.p[i].copy_from_slice(&o.p[i * 12..(i + 1) * 12]);
-            }
-            qp.q.copy_from_slice(&o.q);
-            for i in 0..6 {
-                qp.a[i].copy_from_slice(&o.a[i * 12..(i + 1) * 12]);
-            }
-            qp.b.copy_from_slice(&o.b);
-            for i in 0..8 {
-                qp.c[i].copy_from_slice(&o.c[i * 12..(i + 1) * 12]);
-            }
-            qp.l.copy_from_slice(&o.l);
-            qp.u.copy_from_slice(&o.u);
-            qp.lb.copy_from_slice(&o.lb);
-            qp.ub.copy_from_slice(&o.ub);
-            qp
-        })
+        .map(|o| FixedProblem::from_problem(&o.as_problem()).unwrap())
         .collect();
     let mut fixed_solver = FixedSolver::<12, 6, 8>::new();
     let mut dyn_solver = DynSolver::new(12, 6, 8);

@@ -180,22 +180,7 @@ fn planted_optima_fixed_size_12_6_8() {
         let bounds_active = rng.below(12 - 6 - active + 1);
         let pl = plant(&mut rng, 12, 6, 8, active, bounds_active, 1e3);
         let o = &pl.owned;
-        let mut qp = FixedProblem::<12, 6, 8>::default();
-        for i in 0..12 {
-            qp.p[i].copy_from_slice(&o.p[i * 12..(i + 1) * 12]);
-        }
-        qp.q.copy_from_slice(&o.q);
-        for i in 0..6 {
-            qp.a[i].copy_from_slice(&o.a[i * 12..(i + 1) * 12]);
-        }
-        qp.b.copy_from_slice(&o.b);
-        for i in 0..8 {
-            qp.c[i].copy_from_slice(&o.c[i * 12..(i + 1) * 12]);
-        }
-        qp.l.copy_from_slice(&o.l);
-        qp.u.copy_from_slice(&o.u);
-        qp.lb.copy_from_slice(&o.lb);
-        qp.ub.copy_from_slice(&o.ub);
+        let qp = FixedProblem::<12, 6, 8>::from_problem(&o.as_problem()).unwrap();
         let mut fixed = FixedSolver::<12, 6, 8>::new();
         let sol = fixed.solve(&qp).unwrap();
         assert_recovered(
