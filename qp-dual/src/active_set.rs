@@ -886,6 +886,18 @@ impl<D: Dim> Work<'_, D> {
             }
         };
         let mut worst = 0.0f64;
+        // Complementarity: an active row must hold at its side (its multiplier is nonzero
+        // only there); rounding in an ill-conditioned solve can leave it off.
+        for k in 0..self.state.n_active {
+            let c = self.active[k];
+            let norm = match c {
+                Constraint::Equality(i) => self.eq_norm[i],
+                Constraint::IneqLower(i) | Constraint::IneqUpper(i) => self.ineq_norm[i],
+                Constraint::BoundLower(_) | Constraint::BoundUpper(_) => 1.0,
+            };
+            let side = rhs(prob, c);
+            worst = worst.max(rel((self.normal_dot_x(prob, c) - side).abs(), side, norm));
+        }
         for i in 0..prob.me() {
             let v = (dot(self.a_row(prob, i), x) - prob.b[i]).abs();
             worst = worst.max(rel(v, prob.b[i], self.eq_norm[i]));

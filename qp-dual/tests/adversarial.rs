@@ -789,3 +789,38 @@ fn nearly_singular_hessian_does_not_widen_the_tolerance() {
     assert!(matches!(r, Err(SolveError::Infeasible { .. })), "{r:?}");
     check_certificate(&o.as_problem(), &s.solution()).unwrap();
 }
+
+/// Found by an exploratory fuzz run (D11): `P = v v' + 1e-12 I` (rank one plus rounding), so
+/// the solve loses about twelve digits, and an active row came back 1e-4 away from its side
+/// while the answer was called Optimal. Expected: Optimal with complementarity holding, or
+/// Inaccurate (the final check now tests that every active row holds at its side).
+#[test]
+fn active_rows_hold_at_their_sides_or_the_answer_is_inaccurate() {
+    let o = Owned {
+        n: 3,
+        p: vec![
+            0.003906250001,
+            -0.0625,
+            -0.0625,
+            -0.0625,
+            1.000000000001,
+            1.0,
+            -0.0625,
+            1.0,
+            1.000000000001,
+        ],
+        q: vec![1.0, 1.0, 1.0],
+        c: vec![
+            1.0, 1.0, 1.0, -0.5, -0.5, -0.5, 0.25, 0.25, 0.25, -0.5, -0.5, -0.5,
+        ],
+        l: vec![2.0, -2.5, -0.25, -2.5],
+        u: vec![4.0, -0.5, 1.75, -0.5],
+        ..Owned::default()
+    };
+    let mut s = DynSolver::new(3, 0, 4);
+    match s.solve(&o.as_problem()) {
+        Ok(sol) => check_kkt(&o.as_problem(), &sol, 1e-6).unwrap(),
+        Err(SolveError::Inaccurate { .. }) => {}
+        Err(e) => panic!("unexpected {e}"),
+    }
+}
