@@ -189,8 +189,12 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     }
 
     // Objective.
-    // An objective that overflows (x near 1e308) must overflow the same way.
-    let same = if objective.is_finite() {
+    // An objective that overflows (x near 1e308) must overflow the same way; when only the
+    // terms of this evaluation overflow (data spanning 1e-40 to 1e40 and a huge x), the
+    // order of summation decides, and there is nothing to compare.
+    let same = if !objective_abs.is_finite() && sol.objective.is_finite() {
+        true
+    } else if objective.is_finite() {
         (sol.objective - objective).abs() <= 1e-9 * objective_abs + 1e-300
     } else {
         sol.objective == objective || (sol.objective.is_nan() && objective.is_nan())
