@@ -35,7 +35,7 @@ fuzz_target!(|data: &[u8]| {
             let mut solver = dense.solver();
             let settings = solver.settings;
             let r = solver.solve(&view).map(|_| ());
-            assert_eq!(json::Status::of(r.as_ref().err()), record.status);
+            assert_eq!(json::Status::of(&r), record.status);
             if let Err(m) = check_outcome(&view, &[], &r, &solver.solution(), &settings) {
                 qp_dual_fuzz::fail(&view, "json problem", &m);
             }

@@ -4,16 +4,14 @@
 //! Each check returns `Err(description)` when the claim is false; the fuzz targets panic
 //! with it, so libFuzzer records the input.
 
-use qp_dual::{Constraint, Problem, Settings, Solution, SolveError, INFINITY_BOUND};
+use qp_dual::{Constraint, Problem, Settings, Solution, SolveError, Status, INFINITY_BOUND};
 
 /// How much looser than the solver's own final check these checks are.
 pub const SLACK: f64 = 10.0;
 
 /// The documented iteration cap.
 pub fn iteration_cap(settings: &Settings, prob: &Problem) -> usize {
-    settings
-        .max_iterations
-        .unwrap_or(10 * (prob.me() + prob.mi() + 2 * prob.n) + 100)
+    settings.iteration_cap(prob.n, prob.me(), prob.mi())
 }
 
 fn has_lower(v: f64) -> bool {
@@ -37,12 +35,12 @@ fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
     &m[i * n..(i + 1) * n]
 }
 
-/// The rounding allowance of the solver's primal tests (`x_size` in active_set.rs),
-/// relative to the size of the unconstrained minimum.
+/// The rounding allowance of the solver's primal tests (`Settings`' docs), relative to the
+/// objective's natural length.
 pub const ROUNDING: f64 = 1e3 * f64::EPSILON;
 
 /// `|q|_inf / max |P_ii|`, the objective's natural length: the scale of the solver's
-/// rounding allowance (`Settings::primal_tolerance`).
+/// rounding allowance (`Settings`' docs).
 pub fn unconstrained_size(prob: &Problem, _settings: &Settings) -> f64 {
     let n = prob.n;
     let dmax = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
@@ -61,8 +59,8 @@ pub fn invalid_reason(prob: &Problem, warm: &[Constraint]) -> Option<String> {
     if let Some(i) = prob.p.iter().position(|v| !v.is_finite()) {
         return Some(format!("P[{i}] not finite"));
     }
-    let diag = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
-    let tol = qp_dual::SYMMETRY_TOLERANCE * diag;
+    let largest = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let tol = qp_dual::SYMMETRY_TOLERANCE * largest;
     for i in 0..n {
         for j in 0..i {
             if (prob.p[i * n + j] - prob.p[j * n + i]).abs() > tol {
@@ -116,9 +114,9 @@ fn side_of(prob: &Problem, x: &[f64], c: Constraint) -> (f64, f64, f64) {
     }
 }
 
-/// Optimality, as `Settings` documents it, `SLACK` times looser: stationarity relative to
-/// the largest sum of absolute terms, every row side within `primal_tolerance * (|side| +
-/// |row| |x|)`; and what `Solution` documents: multipliers of the right sign, nonzero only on
+/// Optimality, as `Settings` documents it, `SLACK` times looser: stationarity within
+/// `eps_abs + eps_rel` times the largest sum of absolute terms, every row side within
+/// `eps_abs + eps_rel (|side| + |row| |x|)` plus the rounding allowance; and what `Solution` documents: multipliers of the right sign, nonzero only on
 /// the listed active rows, the listed rows at their sides, at most `n` of them, no
 /// duplicates; a finite `x` and the objective `1/2 x'Px + q'x`.
 pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
@@ -180,13 +178,12 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     }
     let r = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale = abs.iter().fold(0.0f64, |m, v| m.max(*v));
-    let stat = if r == 0.0 { 0.0 } else { r / scale };
-    let stat_tol = SLACK * settings.kkt_tolerance;
+    let stat_tol = SLACK * (settings.eps_abs + settings.eps_rel * scale);
     // When this evaluation itself overflows (data near 1e300), there is nothing to check.
     let evaluable = r.is_finite() && scale.is_finite();
-    if evaluable && !(stat <= stat_tol) {
+    if evaluable && !(r <= stat_tol) {
         return Err(format!(
-            "stationarity residual {stat:e} > {stat_tol:e} (|res| {r:e}, scale {scale:e})"
+            "stationarity residual {r:e} > {stat_tol:e} (scale {scale:e})"
         ));
     }
 
@@ -208,12 +205,17 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
         ));
     }
 
-    // Primal feasibility, side by side, with the solver's rounding allowance: |x| plus
-    // `1e3 eps / primal_tolerance` times the objective's natural length |q| / |P|.
+    // Primal feasibility, side by side, with the solver's rounding allowance: `1e3 eps`
+    // times the row's norm times the objective's natural length |q| / |P|.
     let xn = norm(x);
-    let ptol = SLACK * settings.primal_tolerance;
-    let x_size = xn + ROUNDING / settings.primal_tolerance * unconstrained_size(prob, settings);
-    let violated = |viol: f64, side: f64, rn: f64| viol > ptol * (side.abs() + rn * x_size);
+    let allowance = ROUNDING * unconstrained_size(prob, settings);
+    let tolerance = |side: f64, rn: f64| {
+        SLACK
+            * (settings.eps_abs
+                + settings.eps_rel * (side.abs() + rn * xn)
+                + rn * allowance)
+    };
+    let violated = |viol: f64, side: f64, rn: f64| viol > tolerance(side, rn);
     for i in 0..prob.me() {
         let (v, s, rn) = side_of(prob, x, Constraint::Equality(i));
         if violated((v - s).abs(), s, rn) {
@@ -252,7 +254,7 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     // |x|, as a row through x = 0 is only as exact as the cancellation that put x there.
     let pmax = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let xn_data = (xn + if pmax > 0.0 { qmax / pmax } else { 0.0 }).max(x_size);
+    let xn_data = xn + if pmax > 0.0 { qmax / pmax } else { 0.0 };
     // With entries below 1e-290 the products with x underflow and "at its side" has no
     // relative meaning: the active rows are then not held to their sides.
     let precise = magnitude_span(prob).is_finite();
@@ -282,7 +284,7 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             continue;
         }
         // A wrong-sign multiplier moves stationarity by |y| |row|: judge it on that scale.
-        if y * rn < -stat_tol * scale {
+        if y * rn < -stat_tol {
             return Err(format!(
                 "{c:?} is active with a multiplier of the wrong sign ({y:e})"
             ));
@@ -294,7 +296,11 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             // An active bound holds exactly (Solution's docs).
             v == s
         } else {
-            (v - s).abs() <= 1e3 * ptol * (s.abs() + rn * xn_data)
+            (v - s).abs()
+                <= 1e3
+                    * SLACK
+                    * (settings.eps_abs + settings.eps_rel * (s.abs() + rn * xn_data))
+                + tolerance(s, rn)
         };
         if !at_side {
             return Err(format!(
@@ -319,10 +325,12 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     Ok(())
 }
 
-/// The Farkas certificate `SolveError::Infeasible` documents: `A'y_eq + C'y_ineq + y_bounds
-/// = 0` (relative to the sum of absolute terms, `1e-6`) and `b'y_eq + sum(u y : y > 0) +
-/// sum(l y : y < 0) + (bounds)` negative beyond rounding, no weight on an absent side.
-pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
+/// The Farkas certificate `SolveError::Infeasible` documents: scaled to a largest entry of
+/// 1, `A'y_eq + C'y_ineq + y_bounds = 0` (relative to the sum of absolute terms, `1e-6`)
+/// and `b'y_eq + sum(u y : y > 0) + sum(l y : y < 0) + (bounds)` below
+/// `-sum |y_i| (eps_abs + eps_rel |side_i|)` (`SLACK` times looser), no weight on an absent
+/// side.
+pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
     let n = prob.n;
     for (name, y) in [
         ("y_eq", sol.y_eq),
@@ -359,11 +367,22 @@ pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
             "{OVERFLOW_CERTIFICATE}certificate: A'y + C'y + y_b = {resid:e} (terms {scale:e})"
         ));
     }
+    let largest = sol
+        .y_eq
+        .iter()
+        .chain(sol.y_ineq)
+        .chain(sol.y_bounds)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if (largest - 1.0).abs() > 1e-12 {
+        return Err(format!("certificate: largest |y| is {largest:e}, not 1"));
+    }
     let mut support = 0.0;
     let mut support_abs = 0.0;
+    let mut allowance = 0.0;
     for (k, &y) in sol.y_eq.iter().enumerate() {
         support += prob.b[k] * y;
         support_abs += (prob.b[k] * y).abs();
+        allowance += y.abs() * (settings.eps_abs + settings.eps_rel * prob.b[k].abs());
     }
     let mut side = |what: &str, k: usize, y: f64, lo: f64, hi: f64| -> Result<(), String> {
         let s = if y > 0.0 {
@@ -385,6 +404,7 @@ pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
         };
         support += s * y;
         support_abs += (s * y).abs();
+        allowance += y.abs() * (settings.eps_abs + settings.eps_rel * s.abs());
         Ok(())
     };
     for (k, &y) in sol.y_ineq.iter().enumerate() {
@@ -400,10 +420,62 @@ pub fn check_certificate(prob: &Problem, sol: &Solution) -> Result<(), String> {
             side("bound", j, y, prob.lb[j], prob.ub[j])?;
         }
     }
-    if !(support < 0.0) || -support < 1e-12 * support_abs {
+    if !(support < 0.0) || -support < 1e-12 * support_abs || -support <= allowance / SLACK {
         return Err(format!(
-            "{ROUNDING_CERTIFICATE}certificate: support value {support:e} is not negative beyond rounding ({support_abs:e})"
+            "{ROUNDING_CERTIFICATE}certificate: support value {support:e} is not negative \
+             beyond the tolerance {allowance:e} (terms {support_abs:e})"
         ));
+    }
+    Ok(())
+}
+
+/// The certificate `SolveError::Unbounded` documents, in `x`: a direction `d` with a largest
+/// entry of 1, `P d = 0` (to `SLACK eps_rel max |P_ii|`), `q'd < 0`, `A d = 0` and `d` in
+/// the recession cone of every finite side and bound (to `SLACK eps_rel` of the row's
+/// 2-norm); the objective `-inf`.
+pub fn check_unbounded(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
+    let n = prob.n;
+    let d = sol.x;
+    let tol = SLACK * settings.eps_rel;
+    let dmax = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !((dmax - 1.0).abs() <= 1e-12) {
+        return Err(format!("unbounded: largest |d| is {dmax:e}, not 1"));
+    }
+    if sol.objective != f64::NEG_INFINITY {
+        return Err(format!("unbounded with objective {}", sol.objective));
+    }
+    let pmax = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
+    for i in 0..n {
+        let pd = dot(row(prob.p, n, i), d);
+        if !(pd.abs() <= tol * pmax) {
+            return Err(format!("unbounded: (P d)[{i}] = {pd:e}, max |P_ii| {pmax:e}"));
+        }
+    }
+    let qd = dot(prob.q, d);
+    if !(qd < 0.0) {
+        return Err(format!("unbounded: q'd = {qd:e} is not negative"));
+    }
+    for i in 0..prob.me() {
+        let r = row(prob.a, n, i);
+        let ad = dot(r, d);
+        if !(ad.abs() <= tol * norm(r)) {
+            return Err(format!("unbounded: (A d)[{i}] = {ad:e}"));
+        }
+    }
+    for i in 0..prob.mi() {
+        let r = row(prob.c, n, i);
+        let cd = dot(r, d);
+        if (has_lower(prob.l[i]) && !(cd >= -tol * norm(r)))
+            || (has_upper(prob.u[i]) && !(cd <= tol * norm(r)))
+        {
+            return Err(format!("unbounded: (C d)[{i}] = {cd:e} leaves a finite side"));
+        }
+    }
+    for j in 0..prob.lb.len() {
+        if (has_lower(prob.lb[j]) && !(d[j] >= -tol)) || (has_upper(prob.ub[j]) && !(d[j] <= tol))
+        {
+            return Err(format!("unbounded: d[{j}] = {:e} leaves a finite bound", d[j]));
+        }
     }
     Ok(())
 }
@@ -447,14 +519,7 @@ pub const NOT_FINITE: &str = "D6: ";
 
 /// The kind of outcome, for comparing front-ends.
 pub fn kind(r: &Result<(), SolveError>) -> &'static str {
-    match r {
-        Ok(()) => "optimal",
-        Err(SolveError::Infeasible { .. }) => "infeasible",
-        Err(SolveError::MaxIterations { .. }) => "max_iterations",
-        Err(SolveError::NotConvex { .. }) => "not_convex",
-        Err(SolveError::InvalidInput(_)) => "invalid_input",
-        Err(SolveError::Inaccurate { .. }) => "inaccurate",
-    }
+    Status::of(r).as_str()
 }
 
 /// Everything a solve's outcome must satisfy, whatever it is. `solution` is the solver's
@@ -480,6 +545,13 @@ pub fn check_outcome(
         }
         (_, None) => {}
     }
+    if solution.status != Status::of(result) {
+        return Err(format!(
+            "the solution's status {} is not the solve's {}",
+            solution.status,
+            kind(result)
+        ));
+    }
     let cap = iteration_cap(settings, prob);
     if solution.iterations > cap {
         return Err(format!(
@@ -489,7 +561,14 @@ pub fn check_outcome(
     }
     match result {
         Ok(()) => check_optimal(prob, solution, settings),
-        Err(SolveError::Infeasible { .. }) => check_certificate(prob, solution),
+        Err(SolveError::Infeasible { .. }) => check_certificate(prob, solution, settings),
+        Err(SolveError::Unbounded) => check_unbounded(prob, solution, settings),
+        Err(SolveError::MaxProximalSteps { steps, .. }) if *steps > settings.max_proximal_steps => {
+            Err(format!(
+                "{CAP_EXCEEDED}{steps} proximal steps > the cap {}",
+                settings.max_proximal_steps
+            ))
+        }
         Err(SolveError::MaxIterations { iterations }) => {
             if *iterations > cap {
                 Err(format!(

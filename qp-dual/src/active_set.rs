@@ -4,7 +4,7 @@
 //! lower side of `C[i]` is `(C[i], l[i])`, the upper side `(-C[i], -u[i])`, bounds likewise
 //! with unit vectors that are never formed. The state between steps is an *S-pair*: `x`
 //! minimises the objective on the active rows held as equalities, and the active
-//! inequalities' multipliers `u` are nonnegative. `J` and `R` satisfy `J' N_A = [R; 0]`,
+//! inequalities' multipliers `lambda` are nonnegative. `J` and `R` satisfy `J' N_A = [R; 0]`,
 //! `J J' = P^-1`.
 //!
 //! One call of [`Work::solve`]:
@@ -23,9 +23,10 @@ use crate::factor::{
 use crate::linalg::{all_finite, axpy, dot, norm2, Dim};
 use crate::problem::{has_lower, has_upper, Problem};
 use crate::status::{
-    Constraint, Field, InitialActiveSet, InputError, InputErrorKind, Settings, Solution,
-    SolveError, WarmStart,
+    Constraint, Field, Inaccuracy, InitialActiveSet, InputError, InputErrorKind, Settings,
+    Solution, SolveError, Status, WarmStart,
 };
+use crate::workspace::{Sizes, Workspace};
 
 /// Flags per row: which side is active, or (equalities) skipped as dependent.
 pub(crate) const LOWER: u8 = 1;
@@ -33,17 +34,21 @@ pub(crate) const UPPER: u8 = 2;
 pub(crate) const SKIPPED: u8 = 4;
 
 /// Scalars that persist between solves.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct State {
+    /// What the last solve ended with.
+    pub status: Status,
+    /// Number of active rows (the leading part of `active`, `lambda`, and of `R`).
     pub n_active: usize,
     pub iterations: usize,
+    pub proximal_steps: usize,
     pub objective: f64,
     /// `n` of the factorization held in `chol`, if any.
     pub factored_n: Option<usize>,
     /// Diagonal shift of that factorization (nonzero: the proximal outer loop is in use).
     pub shift: f64,
     /// `|q|_inf / max |P_ii|`, the objective's natural length: the size the iterates are
-    /// computed from, so the scale of their rounding errors (see `Work::x_size`).
+    /// computed from, so the scale of their rounding errors (see [`PrimalTest`]).
     pub x_scale: f64,
     /// Whether any bound of the current problem is finite.
     pub finite_bounds: bool,
@@ -53,28 +58,40 @@ pub(crate) struct State {
     pub dims: (usize, usize, usize),
 }
 
-/// What a front-end's storage offers the shared solve: its buffers as a [`Work`], and a view
-/// of the last answer. The fixed-size (arrays) and runtime-sized (vectors) solvers implement
-/// it; everything else is [`solve_with`].
-pub(crate) trait Storage {
-    type Dim: Dim;
-    fn work(&mut self, n: usize) -> Work<'_, Self::Dim>;
-    fn solution(&self) -> Solution<'_>;
+impl Default for State {
+    fn default() -> Self {
+        State {
+            status: Status::Unsolved,
+            n_active: 0,
+            iterations: 0,
+            proximal_steps: 0,
+            objective: 0.0,
+            factored_n: None,
+            shift: 0.0,
+            x_scale: 0.0,
+            finite_bounds: false,
+            j_formed: false,
+            dims: (0, 0, 0),
+        }
+    }
 }
 
-/// The one entry point both front-ends call.
-pub(crate) fn solve_with<'s, S: Storage>(
-    storage: &'s mut S,
+/// The one entry point both front-ends call: solves `prob` in `workspace` and labels the
+/// solution with its status.
+pub(crate) fn solve_with<'s, S: Sizes>(
+    workspace: &'s mut Workspace<S>,
     prob: &Problem,
     settings: &Settings,
     warm: &WarmStart,
 ) -> Result<Solution<'s>, SolveError> {
     let result = {
-        let mut work = storage.work(prob.n);
+        let mut work = workspace.work(prob.n);
         work.state.dims = (prob.n, prob.me(), prob.mi());
-        work.solve(prob, settings, warm)
+        let result = work.solve(prob, settings, warm);
+        work.state.status = Status::of(&result);
+        result
     };
-    result.map(|()| storage.solution())
+    result.map(|()| workspace.solution())
 }
 
 /// The solver's scratch, borrowed from a front-end's storage. Every slice is at least as long
@@ -93,38 +110,41 @@ pub(crate) struct Work<'w, D: Dim> {
     pub x: &'w mut [f64],
     /// `J' n_p` for the row being added; scratch elsewhere.
     pub d: &'w mut [f64],
-    /// `R^-1 d[0..q]`: how the active multipliers change per unit step; scratch elsewhere.
-    pub rv: &'w mut [f64],
+    /// `R^-1 d[0..k]` (`k` active rows): how the active multipliers change per unit step;
+    /// scratch elsewhere.
+    pub dual_step: &'w mut [f64],
     /// Multipliers of the active rows (GI sign: >= 0 for inequalities).
-    pub u: &'w mut [f64],
+    pub lambda: &'w mut [f64],
+    /// The active rows, in the order they were added.
     pub active: &'w mut [Constraint],
     /// A copy of the previous active set, for `InitialActiveSet::Previous`.
     pub prev_active: &'w mut [Constraint],
-    pub eq_flags: &'w mut [u8],
-    pub ineq_flags: &'w mut [u8],
+    /// Per variable: which bound is active.
     pub bound_flags: &'w mut [u8],
-    /// 2-norms of the rows of `A` and `C`.
-    pub eq_norm: &'w mut [f64],
-    pub ineq_norm: &'w mut [f64],
-    pub y_eq: &'w mut [f64],
-    pub y_ineq: &'w mut [f64],
+    /// Output multipliers of the bounds (qp-json sign).
     pub y_bounds: &'w mut [f64],
     /// `q - rho x_k` and `x_k` for the proximal outer loop.
     pub q_shift: &'w mut [f64],
     pub x_prev: &'w mut [f64],
     /// Householder coefficients of the equality phase.
     pub tau: &'w mut [f64],
+    /// Per equality row: active, or skipped as dependent.
+    pub eq_flags: &'w mut [u8],
+    /// 2-norms of the rows of `A`.
+    pub eq_norm: &'w mut [f64],
+    /// Output multipliers of the equalities.
+    pub y_eq: &'w mut [f64],
+    /// Per inequality row: which side is active.
+    pub ineq_flags: &'w mut [u8],
+    /// 2-norms of the rows of `C`.
+    pub ineq_norm: &'w mut [f64],
+    /// Output multipliers of the inequality rows (qp-json sign).
+    pub y_ineq: &'w mut [f64],
     pub state: &'w mut State,
 }
 
 /// Rounding allowance of the primal tests, relative to the unconstrained minimum's size.
 const ROUNDING: f64 = 1e3 * f64::EPSILON;
-
-/// Relative tolerance of the infeasibility certificate's own check.
-const CERTIFICATE_TOLERANCE: f64 = 1e-9;
-
-/// Cap on proximal outer steps (each is a warm-started solve).
-const MAX_PROXIMAL_STEPS: usize = 500;
 
 /// Result of the ratio test over the active inequalities.
 struct Step {
@@ -159,6 +179,7 @@ impl<D: Dim> Work<'_, D> {
         warm: &WarmStart,
     ) -> Result<(), SolveError> {
         let n = self.n();
+        settings.validate()?;
         let reuse = warm.reuse_factorization && self.state.factored_n == Some(n);
         prob.validate(!reuse)?;
         if let InitialActiveSet::Given(list) = warm.active_set {
@@ -173,6 +194,7 @@ impl<D: Dim> Work<'_, D> {
             0
         };
         self.state.iterations = 0;
+        self.state.proximal_steps = 0;
         self.state.n_active = 0;
         if !reuse {
             self.factor(prob, settings)?;
@@ -205,7 +227,7 @@ impl<D: Dim> Work<'_, D> {
                 let probe = (100.0 * n as f64 * f64::EPSILON).max(10.0 * tol) * scale;
                 cholesky(self.dim, prob.p, probe, self.chol, tol)
                     .map_err(|_| not_convex(failed))?;
-                let rho = settings.proximal * scale;
+                let rho = settings.proximal * curvature_scale(prob, scale);
                 cholesky(self.dim, prob.p, rho, self.chol, tol).map_err(|_| not_convex(failed))?;
                 self.state.shift = rho;
             }
@@ -229,25 +251,26 @@ impl<D: Dim> Work<'_, D> {
         self.solve_on_active_set(prob);
         self.check_skipped_equalities(prob, settings)?;
 
-        // Warm start rows, then drop those whose multiplier came out negative.
+        // Warm start rows, then drop those whose multiplier came out negative. Every add and
+        // drop counts toward the cap.
         let mut added = false;
-        match initial {
-            InitialActiveSet::Empty => {}
-            InitialActiveSet::Previous => {
-                for k in 0..n_prev {
-                    let c = self.prev_active[k];
-                    added |= self.add_warm_row(prob, settings, c);
-                }
-            }
-            InitialActiveSet::Given(list) => {
-                for &c in list {
-                    added |= self.add_warm_row(prob, settings, c);
-                }
-            }
+        let rows = match initial {
+            InitialActiveSet::Empty => 0,
+            InitialActiveSet::Previous => n_prev,
+            InitialActiveSet::Given(list) => list.len(),
+        };
+        for k in 0..rows {
+            let c = match initial {
+                InitialActiveSet::Given(list) => list[k],
+                _ => self.prev_active[k],
+            };
+            self.check_cap(cap)?;
+            added |= self.add_warm_row(prob, settings, c);
         }
         if added {
             self.solve_on_active_set(prob);
             while let Some(k) = self.most_negative_multiplier() {
+                self.check_cap(cap)?;
                 self.drop_constraint(k);
                 self.state.iterations += 1;
                 self.solve_on_active_set(prob);
@@ -256,8 +279,21 @@ impl<D: Dim> Work<'_, D> {
         self.main_loop(prob, settings, cap)
     }
 
+    fn check_cap(&self, cap: usize) -> Result<(), SolveError> {
+        if self.state.iterations >= cap {
+            Err(SolveError::MaxIterations {
+                iterations: self.state.iterations,
+            })
+        } else {
+            Ok(())
+        }
+    }
+
     /// The proximal-point outer loop for semidefinite `P`: `chol` holds the factor of
     /// `P + rho I`; each step solves with `q - rho x_k`, warm-started from the last active set.
+    /// It ends when `x` stops moving (the original problem's stationarity residual
+    /// `rho (x_k - x_{k+1})` is well inside the tolerance), when the step between iterates
+    /// is a verified direction of unbounded descent, or at a cap.
     fn proximal(
         &mut self,
         prob: &Problem,
@@ -274,8 +310,9 @@ impl<D: Dim> Work<'_, D> {
         let q_shift = core::mem::take(&mut self.q_shift);
         let x_prev = core::mem::take(&mut self.x_prev);
         x_prev[..n].fill(0.0);
-        let mut result = Err(SolveError::MaxIterations { iterations: 0 });
-        for step in 0..MAX_PROXIMAL_STEPS {
+        let mut result = Ok(());
+        let mut converged = false;
+        for step in 0..settings.max_proximal_steps {
             // A step re-adds the equalities and the active rows before its own loop: stop
             // while that still fits under the cap.
             if self.state.iterations + prob.me() + self.state.n_active >= cap {
@@ -300,29 +337,110 @@ impl<D: Dim> Work<'_, D> {
                 self.reset(&shifted);
                 self.run(&shifted, settings, InitialActiveSet::Previous, k, cap)
             };
+            self.state.proximal_steps = step + 1;
             if result.is_err() {
                 break;
             }
-            // The original problem's stationarity residual is rho (x_prev - x).
+            // The original problem's stationarity residual is rho (x_prev - x); d = x - x_prev
+            // goes to x_prev for the next step.
             let mut dx = 0.0f64;
             let mut xmax = 0.0f64;
             for i in 0..n {
-                dx = dx.max((self.x[i] - x_prev[i]).abs());
+                let step_i = self.x[i] - x_prev[i];
+                dx = dx.max(step_i.abs());
                 xmax = xmax.max(self.x[i].abs());
+                x_prev[i] = step_i;
             }
-            x_prev[..n].copy_from_slice(&self.x[..n]);
-            if rho * dx <= 0.01 * settings.kkt_tolerance * (qnorm + scale * xmax) {
+            let tol = settings.eps_abs + settings.eps_rel * (qnorm + scale * xmax);
+            if rho * dx <= 0.01 * tol {
+                converged = true;
                 break;
             }
-            if step + 1 == MAX_PROXIMAL_STEPS {
-                result = Err(SolveError::MaxIterations {
-                    iterations: self.state.iterations,
-                });
+            // Diverging steps of a constant direction: unbounded, if their direction passes
+            // as a certificate (checked on the original problem).
+            if step > 0 && self.unbounded_direction(prob, settings, x_prev) {
+                self.q_shift = q_shift;
+                self.x_prev = x_prev;
+                return Err(SolveError::Unbounded);
             }
+            x_prev[..n].copy_from_slice(&self.x[..n]);
         }
         self.q_shift = q_shift;
         self.x_prev = x_prev;
+        if result.is_ok() && !converged {
+            result = Err(SolveError::MaxProximalSteps {
+                steps: self.state.proximal_steps,
+                iterations: self.state.iterations,
+            });
+        }
+        // The final check is on the original problem, with its own rounding allowance.
+        self.state.x_scale = natural_length(self.dim, prob, self.state.shift);
         result
+    }
+
+    /// Whether `d` (a step between proximal iterates) is a certificate of unboundedness for
+    /// `prob`: scaled to `|d|_inf = 1`, `|P d|_inf <= eps_rel max|P_ii|`, `q'd < -eps_rel
+    /// sum |q_i d_i|`, `|A_i d| <= eps_rel |A_i|`, and `d` in the recession cone of every
+    /// finite row side and bound to `eps_rel` of its row's norm. On success `x` holds the
+    /// scaled direction, the multipliers are zero and the objective is `-inf`.
+    fn unbounded_direction(&mut self, prob: &Problem, settings: &Settings, d: &[f64]) -> bool {
+        let n = self.n();
+        let dmax = d[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(dmax > 0.0 && dmax.is_finite()) {
+            return false;
+        }
+        let tol = settings.eps_rel;
+        let unit = |i: usize| d[i] / dmax;
+        // Descent.
+        let (mut qd, mut qd_abs) = (0.0, 0.0);
+        for i in 0..n {
+            qd += prob.q[i] * unit(i);
+            qd_abs += (prob.q[i] * unit(i)).abs();
+        }
+        if !(qd < -tol * qd_abs) {
+            return false;
+        }
+        // No curvature along d.
+        let pmax = max_diagonal(self.dim, prob.p);
+        for i in 0..n {
+            let row = &prob.p[i * n..i * n + n];
+            let pd: f64 = (0..n).map(|j| row[j] * unit(j)).sum();
+            if !(pd.abs() <= tol * pmax) {
+                return false;
+            }
+        }
+        // Feasible direction: A d = 0, and within the recession cone of every finite side.
+        let along = |row: &[f64]| -> f64 { (0..n).map(|j| row[j] * unit(j)).sum() };
+        for i in 0..prob.me() {
+            if !(along(self.a_row(prob, i)).abs() <= tol * self.eq_norm[i]) {
+                return false;
+            }
+        }
+        for i in 0..prob.mi() {
+            let cd = along(self.c_row(prob, i));
+            let slack = tol * self.ineq_norm[i];
+            if (has_lower(prob.l[i]) && !(cd >= -slack)) || (has_upper(prob.u[i]) && !(cd <= slack))
+            {
+                return false;
+            }
+        }
+        for j in 0..n {
+            let dj = unit(j);
+            if (has_lower(prob.lower_bound(j)) && !(dj >= -tol))
+                || (has_upper(prob.upper_bound(j)) && !(dj <= tol))
+            {
+                return false;
+            }
+        }
+        for i in 0..n {
+            self.x[i] = unit(i);
+        }
+        self.state.n_active = 0;
+        self.y_eq[..prob.me()].fill(0.0);
+        self.y_ineq[..prob.mi()].fill(0.0);
+        self.y_bounds[..n].fill(0.0);
+        self.state.objective = f64::NEG_INFINITY;
+        true
     }
 
     fn reset(&mut self, prob: &Problem) {
@@ -339,11 +457,7 @@ impl<D: Dim> Work<'_, D> {
         for i in 0..prob.mi() {
             self.ineq_norm[i] = norm2(self.c_row(prob, i));
         }
-        // The objective's natural length, |q| / |P|: how far the unconstrained minimum lies
-        // for a well-conditioned P, and so the size the iterates are computed from.
-        let pmax = max_diagonal(self.dim, prob.p);
-        let qmax = prob.q[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        self.state.x_scale = if pmax > 0.0 { qmax / pmax } else { 0.0 };
+        self.state.x_scale = natural_length(self.dim, prob, self.state.shift);
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
             prob.has_bounds() && (0..n).any(|j| has_lower(prob.lb[j]) || has_upper(prob.ub[j]));
@@ -363,11 +477,7 @@ impl<D: Dim> Work<'_, D> {
             // Multiplier the entering row has gathered so far.
             let mut u_p = 0.0;
             loop {
-                if self.state.iterations >= cap {
-                    return Err(SolveError::MaxIterations {
-                        iterations: self.state.iterations,
-                    });
-                }
+                self.check_cap(cap)?;
                 let q = self.state.n_active;
                 let dependent = self.step_direction(prob, settings, p);
                 let step = self.step_length();
@@ -375,7 +485,7 @@ impl<D: Dim> Work<'_, D> {
                 if dependent {
                     // z = 0: only a dual step is possible.
                     let Some(block) = step.block else {
-                        return Err(self.infeasible(prob, p));
+                        return Err(self.infeasible(prob, settings, p));
                     };
                     self.move_multipliers(step.t1, &mut u_p);
                     self.drop_constraint(block);
@@ -398,7 +508,11 @@ impl<D: Dim> Work<'_, D> {
                 match step.block {
                     Some(block) => self.drop_constraint(block),
                     // t2 not finite (underflow of d[q]^2): no sensible step exists.
-                    None => return Err(self.numerical_failure(prob, settings)),
+                    None => {
+                        return Err(SolveError::Inaccurate {
+                            reason: Inaccuracy::StepUnderflow,
+                        })
+                    }
                 }
             }
         }
@@ -406,11 +520,10 @@ impl<D: Dim> Work<'_, D> {
     }
 
     /// Picks the most violated row side, scaled by the row's norm; each side is tested
-    /// against its own tolerance. Active rows are not candidates.
+    /// against its own tolerance ([`PrimalTest`]). Active rows are not candidates.
     fn most_violated(&self, prob: &Problem, settings: &Settings) -> Option<Constraint> {
         let x = &*self.x;
-        let xnorm = self.x_size(settings, norm2(x));
-        let tol = settings.primal_tolerance;
+        let test = self.primal_test(settings);
         let mut best: Option<Constraint> = None;
         let mut worst = 0.0;
         for i in 0..prob.mi() {
@@ -420,14 +533,13 @@ impl<D: Dim> Work<'_, D> {
             let (lo, hi) = (prob.l[i], prob.u[i]);
             let norm = self.ineq_norm[i];
             let cx = dot(self.c_row(prob, i), x);
-            let scale = norm * xnorm;
-            if has_lower(lo) && lo - cx > tol * (lo.abs() + scale) {
+            if has_lower(lo) && test.violated(lo - cx, lo, norm) {
                 let v = scaled(lo - cx, norm);
                 if v > worst {
                     worst = v;
                     best = Some(Constraint::IneqLower(i));
                 }
-            } else if has_upper(hi) && cx - hi > tol * (hi.abs() + scale) {
+            } else if has_upper(hi) && test.violated(cx - hi, hi, norm) {
                 let v = scaled(cx - hi, norm);
                 if v > worst {
                     worst = v;
@@ -441,12 +553,12 @@ impl<D: Dim> Work<'_, D> {
                     continue;
                 }
                 let (lo, hi) = (prob.lb[j], prob.ub[j]);
-                if has_lower(lo) && lo - xj > tol * (lo.abs() + xnorm) {
+                if has_lower(lo) && test.violated(lo - xj, lo, 1.0) {
                     if lo - xj > worst {
                         worst = lo - xj;
                         best = Some(Constraint::BoundLower(j));
                     }
-                } else if has_upper(hi) && xj - hi > tol * (hi.abs() + xnorm) && xj - hi > worst {
+                } else if has_upper(hi) && test.violated(xj - hi, hi, 1.0) && xj - hi > worst {
                     worst = xj - hi;
                     best = Some(Constraint::BoundUpper(j));
                 }
@@ -466,8 +578,8 @@ impl<D: Dim> Work<'_, D> {
         let dnorm = norm2(&self.d[..n]);
         rotate_into_first(self.dim, self.d, self.j, q);
         let dependent = q >= n || !(self.d[q].abs() > settings.dependency_tolerance * dnorm);
-        self.rv[..q].copy_from_slice(&self.d[..q]);
-        back_substitute(self.dim, self.r, q, self.rv);
+        self.dual_step[..q].copy_from_slice(&self.d[..q]);
+        back_substitute(self.dim, self.r, q, self.dual_step);
         dependent
     }
 
@@ -477,10 +589,10 @@ impl<D: Dim> Work<'_, D> {
         let mut t1 = f64::INFINITY;
         let mut block = None;
         for k in 0..self.state.n_active {
-            if self.active[k].is_equality() || !(self.rv[k] > 0.0) {
+            if self.active[k].is_equality() || !(self.dual_step[k] > 0.0) {
                 continue;
             }
-            let ratio = (self.u[k] / self.rv[k]).max(0.0);
+            let ratio = (self.lambda[k] / self.dual_step[k]).max(0.0);
             if ratio < t1 {
                 t1 = ratio;
                 block = Some(k);
@@ -492,8 +604,8 @@ impl<D: Dim> Work<'_, D> {
     /// `u -= t rv` on the active rows (inequalities kept >= 0), `u_p += t`.
     fn move_multipliers(&mut self, t: f64, u_p: &mut f64) {
         for k in 0..self.state.n_active {
-            let v = self.u[k] - t * self.rv[k];
-            self.u[k] = if self.active[k].is_equality() {
+            let v = self.lambda[k] - t * self.dual_step[k];
+            self.lambda[k] = if self.active[k].is_equality() {
                 v
             } else {
                 v.max(0.0)
@@ -508,7 +620,7 @@ impl<D: Dim> Work<'_, D> {
         let q = self.state.n_active;
         self.r[q * n..q * n + q + 1].copy_from_slice(&self.d[..q + 1]);
         self.active[q] = p;
-        self.u[q] = u_p;
+        self.lambda[q] = u_p;
         self.state.n_active = q + 1;
         self.set_flag(p, true);
     }
@@ -521,7 +633,7 @@ impl<D: Dim> Work<'_, D> {
         drop_column(self.dim, self.r, self.j, q, k);
         for i in k..q - 1 {
             self.active[i] = self.active[i + 1];
-            self.u[i] = self.u[i + 1];
+            self.lambda[i] = self.lambda[i + 1];
         }
         self.state.n_active = q - 1;
     }
@@ -561,8 +673,8 @@ impl<D: Dim> Work<'_, D> {
         // w = R^-T b_A (forward substitution with R'), into rv.
         for k in 0..q {
             let col = &self.r[k * n..k * n + k];
-            let s = rhs(prob, self.active[k]) - dot(col, &self.rv[..k]);
-            self.rv[k] = s / self.r[k * n + k];
+            let s = rhs(prob, self.active[k]) - dot(col, &self.dual_step[..k]);
+            self.dual_step[k] = s / self.r[k * n + k];
         }
         if !self.state.j_formed {
             return self.solve_on_equalities(prob);
@@ -573,15 +685,15 @@ impl<D: Dim> Work<'_, D> {
         }
         self.x[..n].fill(0.0);
         for i in 0..n {
-            let coef = if i < q { self.rv[i] } else { -self.d[i] };
+            let coef = if i < q { self.dual_step[i] } else { -self.d[i] };
             if coef != 0.0 {
                 axpy(coef, &self.j[i * n..i * n + n], &mut self.x[..n]);
             }
         }
         for k in 0..q {
-            self.u[k] = self.rv[k] + self.d[k];
+            self.lambda[k] = self.dual_step[k] + self.d[k];
         }
-        back_substitute(self.dim, self.r, q, self.u);
+        back_substitute(self.dim, self.r, q, self.lambda);
     }
 
     /// `solve_on_active_set` while `J = J0 Q` is still implicit (only equalities active, `Q`
@@ -597,11 +709,11 @@ impl<D: Dim> Work<'_, D> {
             apply_reflector(&self.r[k * n..k * n + n], self.tau[k], k, self.d);
         }
         for k in 0..q {
-            self.u[k] = self.rv[k] + self.d[k];
+            self.lambda[k] = self.dual_step[k] + self.d[k];
         }
-        back_substitute(self.dim, self.r, q, self.u);
+        back_substitute(self.dim, self.r, q, self.lambda);
         // x = J0 Q (w; -g2).
-        self.d[..q].copy_from_slice(&self.rv[..q]);
+        self.d[..q].copy_from_slice(&self.dual_step[..q]);
         for v in &mut self.d[q..n] {
             *v = -*v;
         }
@@ -643,7 +755,7 @@ impl<D: Dim> Work<'_, D> {
             }
             self.tau[q] = make_reflector(&mut col[q..], tail);
             self.active[q] = Constraint::Equality(i);
-            self.u[q] = 0.0;
+            self.lambda[q] = 0.0;
             self.eq_flags[i] |= LOWER | UPPER;
             self.state.iterations += 1;
             q += 1;
@@ -679,8 +791,8 @@ impl<D: Dim> Work<'_, D> {
         let mut best = None;
         let mut worst = 0.0;
         for k in 0..self.state.n_active {
-            if !self.active[k].is_equality() && self.u[k] < worst {
-                worst = self.u[k];
+            if !self.active[k].is_equality() && self.lambda[k] < worst {
+                worst = self.lambda[k];
                 best = Some(k);
             }
         }
@@ -694,27 +806,27 @@ impl<D: Dim> Work<'_, D> {
         prob: &Problem,
         settings: &Settings,
     ) -> Result<(), SolveError> {
-        let xnorm = self.x_size(settings, norm2(&self.x[..self.n()]));
+        let test = self.primal_test(settings);
         for i in 0..prob.me() {
             if self.eq_flags[i] & SKIPPED == 0 {
                 continue;
             }
             let res = dot(self.a_row(prob, i), self.x) - prob.b[i];
-            let tol = settings.primal_tolerance * (prob.b[i].abs() + self.eq_norm[i] * xnorm);
-            if res.abs() > tol {
+            if test.violated(res.abs(), prob.b[i], self.eq_norm[i]) {
                 // Recompute d and rv for this row against the current active set.
                 self.ensure_j();
                 self.step_direction(prob, settings, Constraint::Equality(i));
-                return Err(self.infeasible(prob, Constraint::Equality(i)));
+                return Err(self.infeasible(prob, settings, Constraint::Equality(i)));
             }
         }
         Ok(())
     }
 
     /// Builds the Farkas certificate for `p` being dependent on the active rows with
-    /// `n_p = N_A rv` and `rv_j <= 0` on the active inequalities: GI multipliers `1` on `p`
-    /// and `-rv_j` on the active rows, written in the output sign convention.
-    fn infeasible(&mut self, prob: &Problem, p: Constraint) -> SolveError {
+    /// `n_p = N_A dual_step` and `dual_step_j <= 0` on the active inequalities: GI
+    /// multipliers `1` on `p` and `-dual_step_j` on the active rows, written in the output
+    /// sign convention and scaled to a largest entry of 1. Infeasible only if it verifies.
+    fn infeasible(&mut self, prob: &Problem, settings: &Settings, p: Constraint) -> SolveError {
         self.y_eq[..prob.me()].fill(0.0);
         self.y_ineq[..prob.mi()].fill(0.0);
         let n = self.n();
@@ -724,65 +836,75 @@ impl<D: Dim> Work<'_, D> {
             Constraint::Equality(i) if dot(self.a_row(prob, i), self.x) > prob.b[i] => -1.0,
             _ => 1.0,
         };
-        self.put_multiplier(p, sign);
+        let mut largest = 1.0f64;
+        for k in 0..self.state.n_active {
+            largest = largest.max(self.dual_step[k].abs());
+        }
+        let inv = 1.0 / largest;
+        self.put_multiplier(p, sign * inv);
         for k in 0..self.state.n_active {
             let c = self.active[k];
-            self.put_multiplier(c, -sign * self.rv[k]);
+            self.put_multiplier(c, -sign * self.dual_step[k] * inv);
         }
-        if self.certificate_holds(prob) {
+        if self.certificate_holds(prob, settings) {
             SolveError::Infeasible { row: p }
         } else {
-            // The "contradiction" is rounding (or overflow): do not claim infeasibility.
+            // The "contradiction" is within the tolerances (or overflow): do not claim
+            // infeasibility.
             SolveError::Inaccurate {
-                stationarity: f64::NAN,
-                primal: f64::INFINITY,
+                reason: Inaccuracy::Certificate,
             }
         }
     }
 
     /// Checks the certificate in `y_*` as a user would: `A'y_eq + C'y_ineq + y_bounds = 0`
-    /// relative to its terms, and a support value negative beyond rounding.
-    fn certificate_holds(&mut self, prob: &Problem) -> bool {
+    /// to `eps_rel` of its terms, and a support value below `-sum |y_i| (eps_abs + eps_rel
+    /// |side_i|)`, so that no point is within the primal tolerance of every row.
+    fn certificate_holds(&mut self, prob: &Problem, settings: &Settings) -> bool {
         let n = self.n();
         self.d[..n].fill(0.0);
-        self.rv[..n].fill(0.0);
+        self.dual_step[..n].fill(0.0);
         let mut support = 0.0;
-        let mut support_abs = 0.0;
+        let mut allowance = 0.0;
+        let mut side_term = |side: f64, y: f64| {
+            if y != 0.0 {
+                support += side * y;
+                allowance += y.abs() * (settings.eps_abs + settings.eps_rel * side.abs());
+            }
+        };
         for k in 0..prob.me() {
             let y = self.y_eq[k];
-            add_row_term(self.a_row(prob, k), y, self.d, self.rv);
-            support += prob.b[k] * y;
-            support_abs += (prob.b[k] * y).abs();
+            add_row_term(self.a_row(prob, k), y, self.d, self.dual_step);
+            side_term(prob.b[k], y);
         }
         for k in 0..prob.mi() {
             let y = self.y_ineq[k];
-            add_row_term(self.c_row(prob, k), y, self.d, self.rv);
-            let side = if y > 0.0 { prob.u[k] } else { prob.l[k] };
-            if y != 0.0 {
-                support += side * y;
-                support_abs += (side * y).abs();
-            }
+            add_row_term(self.c_row(prob, k), y, self.d, self.dual_step);
+            side_term(if y > 0.0 { prob.u[k] } else { prob.l[k] }, y);
         }
         for j in 0..n {
             let y = self.y_bounds[j];
             self.d[j] += y;
-            self.rv[j] += y.abs();
-            if y != 0.0 {
-                let side = if y > 0.0 { prob.ub[j] } else { prob.lb[j] };
-                support += side * y;
-                support_abs += (side * y).abs();
-            }
+            self.dual_step[j] += y.abs();
+            side_term(
+                if y > 0.0 {
+                    prob.upper_bound(j)
+                } else {
+                    prob.lower_bound(j)
+                },
+                y,
+            );
         }
         let mut res = 0.0f64;
         let mut scale = 0.0f64;
         for i in 0..n {
             res = res.max(self.d[i].abs());
-            scale = scale.max(self.rv[i]);
+            scale = scale.max(self.dual_step[i]);
         }
         all_finite(&self.d[..n])
             && support.is_finite()
-            && res <= CERTIFICATE_TOLERANCE * scale
-            && support < -CERTIFICATE_TOLERANCE * support_abs
+            && res <= settings.eps_rel * scale
+            && support < -allowance
     }
 
     /// Writes GI multiplier `lambda` of `c` into the output arrays (qp-json sign convention).
@@ -800,8 +922,8 @@ impl<D: Dim> Work<'_, D> {
     fn finish(&mut self, prob: &Problem, settings: &Settings) -> Result<(), SolveError> {
         let n = self.n();
         for k in 0..self.state.n_active {
-            let (c, u) = (self.active[k], self.u[k]);
-            self.put_multiplier(c, u);
+            let (c, lambda) = (self.active[k], self.lambda[k]);
+            self.put_multiplier(c, lambda);
             // An active bound holds exactly (it is off by rounding otherwise).
             match c {
                 Constraint::BoundLower(j) => self.x[j] = prob.lb[j],
@@ -809,8 +931,8 @@ impl<D: Dim> Work<'_, D> {
                 _ => {}
             }
         }
-        // Stationarity residual (into d) and the sum of absolute terms (into rv); Px first,
-        // which also gives the objective.
+        // Stationarity residual (into d) and the sum of absolute terms (into dual_step); Px
+        // first, which also gives the objective.
         let mut objective = 0.0;
         for i in 0..n {
             let row = &prob.p[i * n..i * n + n];
@@ -822,7 +944,7 @@ impl<D: Dim> Work<'_, D> {
                 .sum();
             objective += self.x[i] * (0.5 * px + prob.q[i]);
             self.d[i] = px + prob.q[i];
-            self.rv[i] = abs + prob.q[i].abs();
+            self.dual_step[i] = abs + prob.q[i].abs();
         }
         self.state.objective = objective;
         // A NaN or infinity anywhere in the answer is never "optimal" (folds with `max`
@@ -832,62 +954,59 @@ impl<D: Dim> Work<'_, D> {
             && all_finite(&self.y_ineq[..prob.mi()])
             && all_finite(&self.y_bounds[..n])
             && objective.is_finite();
-        if !settings.verify || !finite {
-            return if finite {
-                Ok(())
-            } else {
-                Err(SolveError::Inaccurate {
-                    stationarity: f64::NAN,
-                    primal: f64::NAN,
-                })
-            };
+        if !finite {
+            return Err(SolveError::Inaccurate {
+                reason: Inaccuracy::NonFinite,
+            });
+        }
+        if !settings.verify {
+            return Ok(());
         }
         for k in 0..prob.me() {
-            add_row_term(self.a_row(prob, k), self.y_eq[k], self.d, self.rv);
+            add_row_term(self.a_row(prob, k), self.y_eq[k], self.d, self.dual_step);
         }
         for k in 0..prob.mi() {
-            add_row_term(self.c_row(prob, k), self.y_ineq[k], self.d, self.rv);
+            add_row_term(self.c_row(prob, k), self.y_ineq[k], self.d, self.dual_step);
         }
         for j in 0..n {
             let y = self.y_bounds[j];
             self.d[j] += y;
-            self.rv[j] += y.abs();
+            self.dual_step[j] += y.abs();
         }
         let res = self.d[..n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let scale = self.rv[..n].iter().fold(0.0f64, |m, v| m.max(*v));
-        let stationarity = if res == 0.0 { 0.0 } else { res / scale };
+        let scale = self.dual_step[..n].iter().fold(0.0f64, |m, v| m.max(*v));
+        let stationarity = if res == 0.0 {
+            0.0
+        } else {
+            res / (settings.eps_abs + settings.eps_rel * scale)
+        };
         let primal = self.primal_residual(prob, settings);
-        if stationarity <= settings.kkt_tolerance && primal <= settings.primal_tolerance {
+        if stationarity <= 1.0 && primal <= 1.0 {
             Ok(())
         } else {
             Err(SolveError::Inaccurate {
-                stationarity,
-                primal,
+                reason: Inaccuracy::Kkt {
+                    stationarity,
+                    primal,
+                },
             })
         }
     }
 
-    fn numerical_failure(&self, prob: &Problem, settings: &Settings) -> SolveError {
-        SolveError::Inaccurate {
-            stationarity: f64::INFINITY,
-            primal: self.primal_residual(prob, settings),
-        }
+    /// The primal test of the current iterate (see [`PrimalTest`]).
+    fn primal_test(&self, settings: &Settings) -> PrimalTest {
+        PrimalTest::new(settings, norm2(&self.x[..self.n()]), self.state.x_scale)
     }
 
-    /// Largest violation of any row side, relative to `|bound| + |row| |x|`.
+    /// Largest violation of any row side, and largest distance of an active row from its
+    /// side (complementarity), each over its tolerance: at most 1 passes.
     fn primal_residual(&self, prob: &Problem, settings: &Settings) -> f64 {
         let x = &self.x[..self.n()];
-        let xnorm = self.x_size(settings, norm2(x));
-        let rel = |viol: f64, bound: f64, norm: f64| -> f64 {
-            if viol <= 0.0 {
-                0.0
-            } else {
-                viol / (bound.abs() + norm * xnorm)
-            }
-        };
+        if !all_finite(x) {
+            return f64::INFINITY;
+        }
+        let test = self.primal_test(settings);
         let mut worst = 0.0f64;
-        // Complementarity: an active row must hold at its side (its multiplier is nonzero
-        // only there); rounding in an ill-conditioned solve can leave it off.
         for k in 0..self.state.n_active {
             let c = self.active[k];
             let norm = match c {
@@ -896,37 +1015,32 @@ impl<D: Dim> Work<'_, D> {
                 Constraint::BoundLower(_) | Constraint::BoundUpper(_) => 1.0,
             };
             let side = rhs(prob, c);
-            worst = worst.max(rel((self.normal_dot_x(prob, c) - side).abs(), side, norm));
+            worst = worst.max(test.ratio((self.normal_dot_x(prob, c) - side).abs(), side, norm));
         }
         for i in 0..prob.me() {
             let v = (dot(self.a_row(prob, i), x) - prob.b[i]).abs();
-            worst = worst.max(rel(v, prob.b[i], self.eq_norm[i]));
+            worst = worst.max(test.ratio(v, prob.b[i], self.eq_norm[i]));
         }
         for i in 0..prob.mi() {
             let cx = dot(self.c_row(prob, i), x);
             let (lo, hi) = (prob.l[i], prob.u[i]);
             if has_lower(lo) {
-                worst = worst.max(rel(lo - cx, lo, self.ineq_norm[i]));
+                worst = worst.max(test.ratio(lo - cx, lo, self.ineq_norm[i]));
             }
             if has_upper(hi) {
-                worst = worst.max(rel(cx - hi, hi, self.ineq_norm[i]));
+                worst = worst.max(test.ratio(cx - hi, hi, self.ineq_norm[i]));
             }
         }
-        for (j, &xj) in
-            x.iter()
-                .enumerate()
-                .take(if self.state.finite_bounds { x.len() } else { 0 })
-        {
-            let (lo, hi) = (prob.lower_bound(j), prob.upper_bound(j));
-            if has_lower(lo) {
-                worst = worst.max(rel(lo - xj, lo, 1.0));
+        if self.state.finite_bounds {
+            for (j, &xj) in x.iter().enumerate() {
+                let (lo, hi) = (prob.lb[j], prob.ub[j]);
+                if has_lower(lo) {
+                    worst = worst.max(test.ratio(lo - xj, lo, 1.0));
+                }
+                if has_upper(hi) {
+                    worst = worst.max(test.ratio(xj - hi, hi, 1.0));
+                }
             }
-            if has_upper(hi) {
-                worst = worst.max(rel(xj - hi, hi, 1.0));
-            }
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return f64::INFINITY;
         }
         worst
     }
@@ -955,17 +1069,6 @@ impl<D: Dim> Work<'_, D> {
             }
             _ => unreachable!(),
         }
-    }
-
-    /// The size of `x` the primal tolerances use: `|x|` plus a rounding allowance of
-    /// `ROUNDING / primal_tolerance` times `|q| / |P|`, the length scale the iterates are
-    /// computed from by cancellation. A row side then counts as violated beyond
-    /// `primal_tolerance * (|side| + |row| x_size)`. Neither `|P^-1 q|` nor the largest
-    /// iterate: both blow up for a nearly singular `P` (or in the proximal loop), and the
-    /// allowance would then accept anything (fuzz defects D8, D9).
-    #[inline]
-    fn x_size(&self, settings: &Settings, xnorm: f64) -> f64 {
-        xnorm + ROUNDING / settings.primal_tolerance.max(f64::MIN_POSITIVE) * self.state.x_scale
     }
 
     /// `n_c' x` for the GI normal of `c`.
@@ -1002,6 +1105,98 @@ impl<D: Dim> Work<'_, D> {
         } else {
             *slot &= !bit;
         }
+    }
+}
+
+/// The primal test of a row side: violated when it is off by more than
+/// `eps_abs + eps_rel (|side| + |row| |x|) + ROUNDING |row| x_scale` (see [`Settings`]; the
+/// last term is the rounding of iterates computed from the objective's natural length
+/// `x_scale`, see [`natural_length`]).
+#[derive(Clone, Copy, Debug)]
+struct PrimalTest {
+    abs: f64,
+    rel: f64,
+    /// The part proportional to the row's norm.
+    per_norm: f64,
+}
+
+impl PrimalTest {
+    fn new(settings: &Settings, xnorm: f64, x_scale: f64) -> Self {
+        PrimalTest {
+            abs: settings.eps_abs,
+            rel: settings.eps_rel,
+            per_norm: settings.eps_rel * xnorm + ROUNDING * x_scale,
+        }
+    }
+
+    #[inline]
+    fn tolerance(&self, side: f64, norm: f64) -> f64 {
+        self.abs + self.rel * side.abs() + norm * self.per_norm
+    }
+
+    /// Whether a side that is off by `violation` fails the test.
+    #[inline]
+    fn violated(&self, violation: f64, side: f64, norm: f64) -> bool {
+        violation > self.tolerance(side, norm)
+    }
+
+    /// `violation` over its tolerance (0 when not violated at all).
+    #[inline]
+    fn ratio(&self, violation: f64, side: f64, norm: f64) -> f64 {
+        if violation <= 0.0 {
+            0.0
+        } else {
+            violation / self.tolerance(side, norm)
+        }
+    }
+}
+
+/// The objective's natural length `|q|_inf / (max |P_ii| + shift)`: how far the
+/// unconstrained minimum lies for a well-conditioned `P` (shifted by the proximal weight when
+/// `P` is semidefinite), and so the size the iterates are computed from.
+fn natural_length(dim: impl Dim, prob: &Problem, shift: f64) -> f64 {
+    let pmax = max_diagonal(dim, prob.p) + shift;
+    let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if pmax > 0.0 {
+        qmax / pmax
+    } else {
+        0.0
+    }
+}
+
+/// The curvature the proximal weight is scaled to: the larger of `max |P_ii|` and `|q|_inf`
+/// over the length the rows' sides set (`max |side| / |row|` over the finite sides and
+/// bounds). For an LP-like problem (`P` tiny next to `q` and the rows) a weight scaled to
+/// `P` alone would put each proximal step's unconstrained minimum astronomically far away,
+/// and its rounding into the answer (fuzz defect D9).
+fn curvature_scale(prob: &Problem, pmax: f64) -> f64 {
+    let n = prob.n;
+    let mut length = 0.0f64;
+    let mut side = |value: f64, norm: f64| {
+        if value.abs() < crate::problem::INFINITY_BOUND && norm > 0.0 {
+            let v = value.abs() / norm;
+            if v.is_finite() {
+                length = length.max(v);
+            }
+        }
+    };
+    for i in 0..prob.me() {
+        side(prob.b[i], norm2(&prob.a[i * n..i * n + n]));
+    }
+    for i in 0..prob.mi() {
+        let norm = norm2(&prob.c[i * n..i * n + n]);
+        side(prob.l[i], norm);
+        side(prob.u[i], norm);
+    }
+    for j in 0..prob.lb.len().min(prob.ub.len()) {
+        side(prob.lb[j], 1.0);
+        side(prob.ub[j], 1.0);
+    }
+    let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if length > 0.0 && (qmax / length).is_finite() {
+        pmax.max(qmax / length)
+    } else {
+        pmax
     }
 }
 

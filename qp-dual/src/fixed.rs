@@ -1,25 +1,32 @@
 //! The const-generic front-end: problem and workspace as arrays, no heap at all.
 
-use crate::active_set::{solve_with, State, Storage, Work};
-use crate::linalg::Const;
+use crate::active_set::solve_with;
 use crate::problem::Problem;
-use crate::status::{
-    Constraint, Field, InputError, InputErrorKind, Settings, Solution, SolveError, WarmStart,
-};
+use crate::status::{InputError, Settings, Solution, SolveError, WarmStart};
+use crate::workspace::{Fixed, Workspace};
 
 /// A QP with `N` variables, `ME` equality rows and `MI` two-sided inequality rows, stored in
 /// arrays (rows of matrices are inner arrays). Bounds are on every variable; leave a side at
 /// `±inf` (the default) for none.
 #[derive(Clone, Debug)]
 pub struct FixedProblem<const N: usize, const ME: usize, const MI: usize> {
+    /// Hessian, symmetric positive (semi)definite; rows are the inner arrays.
     pub p: [[f64; N]; N],
+    /// Linear cost.
     pub q: [f64; N],
+    /// Equality rows: `A x = b`.
     pub a: [[f64; N]; ME],
+    /// Equality right-hand sides.
     pub b: [f64; ME],
+    /// Inequality rows: `l <= C x <= u`.
     pub c: [[f64; N]; MI],
+    /// Lower sides of the inequality rows (`-inf`: none).
     pub l: [f64; MI],
+    /// Upper sides of the inequality rows (`+inf`: none).
     pub u: [f64; MI],
+    /// Lower bounds on `x` (`-inf`: none).
     pub lb: [f64; N],
+    /// Upper bounds on `x` (`+inf`: none).
     pub ub: [f64; N],
 }
 
@@ -52,25 +59,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
     /// assert!(FixedProblem::<2, 0, 0>::from_problem(&view).is_err());
     /// ```
     pub fn from_problem(view: &Problem) -> Result<Self, InputError> {
-        let len = |field, got: usize, expected: usize| {
-            if got == expected {
-                Ok(())
-            } else {
-                Err(InputError {
-                    field,
-                    index: 0,
-                    kind: InputErrorKind::WrongLength { expected, got },
-                })
-            }
-        };
-        len(Field::Q, view.n, N)?;
-        len(Field::P, view.p.len(), N * N)?;
-        len(Field::Q, view.q.len(), N)?;
-        len(Field::A, view.a.len(), ME * N)?;
-        len(Field::B, view.b.len(), ME)?;
-        len(Field::C, view.c.len(), MI * N)?;
-        len(Field::L, view.l.len(), MI)?;
-        len(Field::U, view.u.len(), MI)?;
+        view.check_dimensions(N, ME, MI)?;
         let mut qp = Self::default();
         qp.p.as_flattened_mut().copy_from_slice(view.p);
         qp.q.copy_from_slice(view.q);
@@ -79,9 +68,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
         qp.c.as_flattened_mut().copy_from_slice(view.c);
         qp.l.copy_from_slice(view.l);
         qp.u.copy_from_slice(view.u);
-        if !(view.lb.is_empty() && view.ub.is_empty()) {
-            len(Field::Lb, view.lb.len(), N)?;
-            len(Field::Ub, view.ub.len(), N)?;
+        if view.has_bounds() {
             qp.lb.copy_from_slice(view.lb);
             qp.ub.copy_from_slice(view.ub);
         }
@@ -110,7 +97,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
 /// the last active set for warm starts).
 ///
 /// ```
-/// use qp_dual::{FixedProblem, FixedSolver};
+/// use qp_dual::{FixedProblem, FixedSolver, Status};
 /// // minimize (x0 - 1)^2 + (x1 - 2)^2  s.t.  x0 + x1 = 1,  x0 - x1 <= 0
 /// let mut qp = FixedProblem::<2, 1, 1>::default();
 /// qp.p = [[2.0, 0.0], [0.0, 2.0]];
@@ -121,32 +108,14 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
 /// qp.u = [0.0];
 /// let mut solver = FixedSolver::<2, 1, 1>::new();
 /// let sol = solver.solve(&qp).unwrap();
+/// assert_eq!(sol.status, Status::Optimal);
 /// assert!((sol.x[0] - 0.0).abs() < 1e-12 && (sol.x[1] - 1.0).abs() < 1e-12);
 /// ```
 #[derive(Clone, Debug)]
 pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize> {
+    /// The settings every solve uses.
     pub settings: Settings,
-    chol: [[f64; N]; N],
-    j: [[f64; N]; N],
-    r: [[f64; N]; N],
-    x: [f64; N],
-    d: [f64; N],
-    rv: [f64; N],
-    u: [f64; N],
-    active: [Constraint; N],
-    prev_active: [Constraint; N],
-    eq_flags: [u8; ME],
-    ineq_flags: [u8; MI],
-    bound_flags: [u8; N],
-    eq_norm: [f64; ME],
-    ineq_norm: [f64; MI],
-    y_eq: [f64; ME],
-    y_ineq: [f64; MI],
-    y_bounds: [f64; N],
-    q_shift: [f64; N],
-    x_prev: [f64; N],
-    tau: [f64; N],
-    state: State,
+    workspace: Workspace<Fixed<N, ME, MI>>,
 }
 
 impl<const N: usize, const ME: usize, const MI: usize> Default for FixedSolver<N, ME, MI> {
@@ -160,27 +129,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
     pub fn new() -> Self {
         FixedSolver {
             settings: Settings::default(),
-            chol: [[0.0; N]; N],
-            j: [[0.0; N]; N],
-            r: [[0.0; N]; N],
-            x: [0.0; N],
-            d: [0.0; N],
-            rv: [0.0; N],
-            u: [0.0; N],
-            active: [Constraint::Equality(0); N],
-            prev_active: [Constraint::Equality(0); N],
-            eq_flags: [0; ME],
-            ineq_flags: [0; MI],
-            bound_flags: [0; N],
-            eq_norm: [0.0; ME],
-            ineq_norm: [0.0; MI],
-            y_eq: [0.0; ME],
-            y_ineq: [0.0; MI],
-            y_bounds: [0.0; N],
-            q_shift: [0.0; N],
-            x_prev: [0.0; N],
-            tau: [0.0; N],
-            state: State::default(),
+            workspace: Workspace::new(N, ME, MI),
         }
     }
 
@@ -196,57 +145,19 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
         problem: &FixedProblem<N, ME, MI>,
         warm: &WarmStart,
     ) -> Result<Solution<'_>, SolveError> {
-        let settings = self.settings;
-        solve_with(self, &problem.as_problem(), &settings, warm)
+        solve_with(
+            &mut self.workspace,
+            &problem.as_problem(),
+            &self.settings,
+            warm,
+        )
     }
 
-    /// The last solve's answer; after [`SolveError::Infeasible`] the multipliers hold the
-    /// certificate, after [`SolveError::MaxIterations`] `x` is the last iterate.
+    /// The last solve's answer, labelled by its [`Solution::status`]: after
+    /// [`SolveError::Infeasible`] the multipliers hold the certificate, after
+    /// [`SolveError::Unbounded`] `x` holds the direction, after an iteration cap `x` is the
+    /// last iterate.
     pub fn solution(&self) -> Solution<'_> {
-        Storage::solution(self)
-    }
-}
-
-impl<const N: usize, const ME: usize, const MI: usize> Storage for FixedSolver<N, ME, MI> {
-    type Dim = Const<N>;
-
-    fn work(&mut self, n: usize) -> Work<'_, Const<N>> {
-        debug_assert_eq!(n, N);
-        Work {
-            dim: Const::<N>,
-            chol: self.chol.as_flattened_mut(),
-            j: self.j.as_flattened_mut(),
-            r: self.r.as_flattened_mut(),
-            x: &mut self.x,
-            d: &mut self.d,
-            rv: &mut self.rv,
-            u: &mut self.u,
-            active: &mut self.active,
-            prev_active: &mut self.prev_active,
-            eq_flags: &mut self.eq_flags,
-            ineq_flags: &mut self.ineq_flags,
-            bound_flags: &mut self.bound_flags,
-            eq_norm: &mut self.eq_norm,
-            ineq_norm: &mut self.ineq_norm,
-            y_eq: &mut self.y_eq,
-            y_ineq: &mut self.y_ineq,
-            y_bounds: &mut self.y_bounds,
-            q_shift: &mut self.q_shift,
-            x_prev: &mut self.x_prev,
-            tau: &mut self.tau,
-            state: &mut self.state,
-        }
-    }
-
-    fn solution(&self) -> Solution<'_> {
-        Solution {
-            x: &self.x,
-            y_eq: &self.y_eq,
-            y_ineq: &self.y_ineq,
-            y_bounds: &self.y_bounds,
-            active_set: &self.active[..self.state.n_active],
-            objective: self.state.objective,
-            iterations: self.state.iterations,
-        }
+        self.workspace.solution()
     }
 }

@@ -89,15 +89,11 @@ mod with_faer {
     use alloc::vec::Vec;
 
     use crate::owned::DenseProblem;
-    use crate::status::{Field, InputError, InputErrorKind};
+    use crate::status::{Field, InputError};
     use faer::{ColRef, MatRef};
 
     fn wrong(field: Field, expected: usize, got: usize) -> InputError {
-        InputError {
-            field,
-            index: 0,
-            kind: InputErrorKind::WrongLength { expected, got },
-        }
+        InputError::wrong_length(field, expected, got)
     }
 
     /// Row-major copy of `m`, which must have `ncols` columns (`field` names it in the error;

@@ -1,6 +1,6 @@
-//! QPs and their solutions as JSON, in the qp-json format (feature `cli`).
+//! QPs and their solutions as JSON, in the qp-json format (feature `json`).
 //!
-//! The format (`qp-json.md`): a problem is an object with `n`, `P` (array of rows, both
+//! The format (`docs/qp-json.md`): a problem is an object with `n`, `P` (array of rows, both
 //! triangles), `q`, and optionally `A`/`b` (equalities), `C`/`l`/`u` (two-sided inequality
 //! rows) and `lb`/`ub` (bounds); a file holds one problem or an array of them. `null`, or any
 //! value of magnitude `1e20` or more, on a side of `l`, `u`, `lb`, `ub` means that side is
@@ -17,9 +17,11 @@
 //!   some writers (Python's `json`) produce are accepted anyway, as are the strings `"NaN"`,
 //!   `"Infinity"`, `"-Infinity"`, `"inf"`, `"-inf"`. Infinity is fine for a side of a bound;
 //!   NaN never is.
-//! - `P` must be symmetric to a relative [`SYMMETRY_CHECK`] (`1e-12` of its largest entry),
-//!   as qp-json.md allows a tool to check; otherwise the problem is `invalid_input` and the
-//!   message names the first pair of entries that disagree.
+//! - The numbers are checked by [`Problem::validate`], the solvers' own check, so the reader
+//!   accepts exactly what the solvers do: NaN, `l > u`, `lb > ub`, and a `P` whose mirror
+//!   entries differ by more than [`SYMMETRY_TOLERANCE`](crate::SYMMETRY_TOLERANCE) of its
+//!   largest entry are `invalid_input`, with a message that names the entries and their
+//!   values.
 //!
 //! Writing:
 //! - [`SolutionRecord`] is the qp-json solution object: `name`, `status`, `x`, `objective`,
@@ -28,11 +30,10 @@
 //!   left out: after `infeasible` there is no `x` but the `y_*` hold the solver's Farkas
 //!   certificate and the message names the row at fault; after `max_iterations` `x` is the
 //!   last iterate; after `not_convex` and `invalid_input` there is only the message.
-//! - Status strings are qp-json.md's five (`optimal`, `infeasible`, `max_iterations`,
-//!   `not_convex`, `invalid_input`) plus one more, **`inaccurate`**, for
-//!   [`SolveError::Inaccurate`]: the solver stopped but its final KKT check failed. It is not
-//!   in qp-json.md's list; it is reported as what it is rather than folded into another
-//!   status. Its `x` and multipliers are the unverified answer.
+//! - Status strings are those of [`Status::as_str`]: `optimal`, `infeasible`, `unbounded`
+//!   (`x` holds the direction of unbounded descent), `max_iterations`, `not_convex`,
+//!   `invalid_input` and `inaccurate` (the solver stopped but could not verify its answer;
+//!   `x` and the multipliers are the unverified answer, and the message says why).
 //! - [`problem_to_json`] writes a problem (infinite sides as `null`), and
 //!   [`problem_with_solution_to_json`] the same object with a `"solution"` key, for dumps.
 //!   Non-finite numbers are written as `null` everywhere.
@@ -62,10 +63,8 @@ use serde_json::{Map, Value};
 
 use crate::owned::DenseProblem;
 use crate::problem::{Problem, INFINITY_BOUND};
+pub use crate::status::Status;
 use crate::status::{Constraint, Field, InputError, InputErrorKind, Solution, SolveError};
-
-/// Relative tolerance of the reader's symmetry check on `P` (relative to `max |P_ij|`).
-pub const SYMMETRY_CHECK: f64 = 1e-12;
 
 // ---------------------------------------------------------------------------------------
 // Reading
@@ -102,6 +101,7 @@ impl std::error::Error for FieldError {}
 /// object nor an array.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError {
+    /// For people: what is wrong with the file.
     pub message: String,
 }
 
@@ -116,7 +116,9 @@ impl std::error::Error for ParseError {}
 /// One problem as read: its name, and the problem or what is wrong with it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JsonProblem {
+    /// The problem's `"name"`, if it has one.
     pub name: Option<String>,
+    /// The problem, or what is wrong with it.
     pub problem: Result<DenseProblem, FieldError>,
 }
 
@@ -195,7 +197,7 @@ pub fn problem_from_value(value: &Value) -> JsonProblem {
     }
 }
 
-/// Reads one problem object into a [`DenseProblem`], checking everything qp-json.md asks
+/// Reads one problem object into a [`DenseProblem`], checking everything docs/qp-json.md asks
 /// for: lengths, numbers, NaN, `l <= u`, `lb <= ub`, the symmetry of `P`.
 pub fn read_problem(value: &Value) -> Result<DenseProblem, FieldError> {
     let obj = match value {
@@ -251,11 +253,7 @@ pub fn read_problem(value: &Value) -> Result<DenseProblem, FieldError> {
         ),
     };
 
-    check_symmetric(n, &p)?;
-    check_order("l", "u", &l, &u)?;
-    check_order("lb", "ub", &lb, &ub)?;
-
-    Ok(DenseProblem {
+    let problem = DenseProblem {
         n,
         p,
         q,
@@ -266,7 +264,13 @@ pub fn read_problem(value: &Value) -> Result<DenseProblem, FieldError> {
         u,
         lb,
         ub,
-    })
+    };
+    // The solvers' own checks, in the reader's words.
+    let view = problem.as_problem();
+    if let Err(e) = view.validate(true) {
+        return Err(FieldError::new(e.field.name(), describe(&e, &view)));
+    }
+    Ok(problem)
 }
 
 fn read_n(obj: &Map<String, Value>) -> Result<usize, FieldError> {
@@ -425,41 +429,6 @@ fn upper_side(key: &str, path: &str, value: &Value) -> Result<f64, FieldError> {
     side(key, path, value, f64::INFINITY)
 }
 
-fn check_symmetric(n: usize, p: &[f64]) -> Result<(), FieldError> {
-    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let tol = SYMMETRY_CHECK * scale;
-    for i in 0..n {
-        for j in 0..i {
-            let (lower, upper) = (p[i * n + j], p[j * n + i]);
-            if (lower - upper).abs() > tol {
-                return Err(FieldError::new(
-                    "P",
-                    format!(
-                        "P is not symmetric: P[{i}][{j}] = {lower} but P[{j}][{i}] = {upper} \
-                         (they must agree to a relative {SYMMETRY_CHECK:e} of max |P|)"
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
-fn check_order(lo_key: &str, hi_key: &str, lo: &[f64], hi: &[f64]) -> Result<(), FieldError> {
-    for (i, (&l, &u)) in lo.iter().zip(hi).enumerate() {
-        if l > u {
-            return Err(FieldError::new(
-                lo_key,
-                format!(
-                    "{lo_key}[{i}] = {l} > {hi_key}[{i}] = {u}: the lower side is above the \
-                     upper side"
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 fn kind(value: &Value) -> &'static str {
     match value {
         Value::Null => "null",
@@ -542,65 +511,31 @@ fn quote_non_finite_tokens(text: &str) -> Option<String> {
 // Solving and writing
 // ---------------------------------------------------------------------------------------
 
-/// The `status` of a solution object.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Status {
-    Optimal,
-    Infeasible,
-    MaxIterations,
-    NotConvex,
-    InvalidInput,
-    /// [`SolveError::Inaccurate`]; not one of qp-json.md's five (see the module docs).
-    Inaccurate,
-}
-
-impl Status {
-    /// The string written in `"status"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Optimal => "optimal",
-            Status::Infeasible => "infeasible",
-            Status::MaxIterations => "max_iterations",
-            Status::NotConvex => "not_convex",
-            Status::InvalidInput => "invalid_input",
-            Status::Inaccurate => "inaccurate",
-        }
-    }
-
-    /// The status of a solve that ended with `error` (`None`: optimal).
-    pub fn of(error: Option<&SolveError>) -> Status {
-        match error {
-            None => Status::Optimal,
-            Some(SolveError::Infeasible { .. }) => Status::Infeasible,
-            Some(SolveError::MaxIterations { .. }) => Status::MaxIterations,
-            Some(SolveError::NotConvex { .. }) => Status::NotConvex,
-            Some(SolveError::InvalidInput(_)) => Status::InvalidInput,
-            Some(SolveError::Inaccurate { .. }) => Status::Inaccurate,
-        }
-    }
-}
-
-impl fmt::Display for Status {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
 /// The qp-json solution object, owned. `None` fields are left out of the JSON.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolutionRecord {
+    /// The problem's name, copied.
     pub name: Option<String>,
+    /// What the solve ended with.
     pub status: Status,
+    /// The solution (optimal, inaccurate), the last iterate (max_iterations) or the
+    /// direction of descent (unbounded).
     pub x: Option<Vec<f64>>,
+    /// `1/2 x'Px + q'x` (optimal, inaccurate).
     pub objective: Option<f64>,
+    /// Equality multipliers, or the certificate's (infeasible).
     pub y_eq: Option<Vec<f64>>,
+    /// Inequality multipliers, or the certificate's (infeasible).
     pub y_ineq: Option<Vec<f64>>,
+    /// Bound multipliers, or the certificate's (infeasible).
     pub y_bounds: Option<Vec<f64>>,
     /// Inequality rows with an active side, ascending.
     pub active_ineq: Option<Vec<usize>>,
     /// Variables with an active bound, ascending.
     pub active_bounds: Option<Vec<usize>>,
+    /// Active-set changes.
     pub iterations: Option<usize>,
+    /// For people: what happened, and what the arrays hold.
     pub message: String,
 }
 
@@ -642,9 +577,8 @@ impl SolutionRecord {
         error: Option<SolveError>,
         solution: &Solution,
     ) -> Self {
-        let status = Status::of(error.as_ref());
         let mut record = SolutionRecord::invalid_input(name, String::new());
-        record.status = status;
+        record.status = error.as_ref().map_or(Status::Optimal, SolveError::status);
         let multipliers = |r: &mut SolutionRecord| {
             r.y_eq = Some(solution.y_eq.to_vec());
             r.y_ineq = Some(solution.y_ineq.to_vec());
@@ -682,16 +616,21 @@ impl SolutionRecord {
                      negative"
                 );
             }
-            Some(e @ SolveError::MaxIterations { .. }) => {
+            Some(e @ SolveError::Unbounded) => {
+                record.x = Some(solution.x.to_vec());
+                record.iterations = Some(solution.iterations);
+                record.message = format!(
+                    "{e}; x holds the certificate, a direction d (largest entry 1) with P d = \
+                     0, q'd < 0, A d = 0, and C d, d within the sides' recession cones"
+                );
+            }
+            Some(e @ (SolveError::MaxIterations { .. } | SolveError::MaxProximalSteps { .. })) => {
                 record.x = Some(solution.x.to_vec());
                 record.iterations = Some(solution.iterations);
                 record.message = format!("{e}; x is the last iterate, not an optimum");
             }
-            Some(e @ SolveError::NotConvex { .. }) => {
-                record.message = e.to_string();
-            }
             Some(SolveError::InvalidInput(e)) => {
-                record.message = describe_input_error(&e, problem.n);
+                record.message = describe(&e, problem);
             }
             Some(e @ SolveError::Inaccurate { .. }) => {
                 record.x = Some(solution.x.to_vec());
@@ -703,11 +642,14 @@ impl SolutionRecord {
                     "{e}; x and the multipliers are the solver's answer, not verified optimal"
                 );
             }
+            Some(e) => {
+                record.message = e.to_string();
+            }
         }
         record
     }
 
-    /// The solution object as JSON, keys in qp-json.md's order, non-finite numbers as
+    /// The solution object as JSON, keys in the order of docs/qp-json.md, non-finite numbers as
     /// `null`.
     pub fn to_json(&self) -> Value {
         let mut m = Map::new();
@@ -822,19 +764,36 @@ pub fn problem_with_solution_to_json(
     value
 }
 
-/// An [`InputError`] in the reader's words: matrix entries as `P[i][j]`.
-pub fn describe_input_error(e: &InputError, n: usize) -> String {
+/// An [`InputError`] in the reader's words: matrix entries as `P[i][j]`, with the values
+/// at fault where there are some.
+pub fn describe(e: &InputError, problem: &Problem) -> String {
     let name = e.field.name();
-    let is_matrix = matches!(e.field, Field::P | Field::A | Field::C);
+    let n = problem.n;
     let (i, j) = e.matrix_entry(n);
+    let k = e.index;
     match e.kind {
-        InputErrorKind::NotFinite if is_matrix => {
+        InputErrorKind::NotFinite if e.field.is_matrix() => {
             format!("{name}[{i}][{j}] is NaN or infinite; a finite number is needed")
         }
         InputErrorKind::NotSymmetric => {
-            format!("P is not symmetric: P[{i}][{j}] differs from P[{j}][{i}]")
+            let (lower, upper) = (problem.p[i * n + j], problem.p[j * n + i]);
+            format!(
+                "P is not symmetric: P[{i}][{j}] = {lower} but P[{j}][{i}] = {upper} (mirror \
+                 entries must agree to {:e} of max |P_ij|)",
+                crate::SYMMETRY_TOLERANCE
+            )
         }
-        InputErrorKind::WrongLength { expected, got } if is_matrix => {
+        InputErrorKind::LowerAboveUpper => {
+            let (lo, hi, hi_name) = match e.field {
+                Field::Lb => (problem.lb[k], problem.ub[k], "ub"),
+                _ => (problem.l[k], problem.u[k], "u"),
+            };
+            format!(
+                "{name}[{k}] = {lo} > {hi_name}[{k}] = {hi}: the lower side is above the upper \
+                 side"
+            )
+        }
+        InputErrorKind::WrongLength { expected, got } if e.field.is_matrix() => {
             format!("{name} has {got} entries in all (row-major), expected {expected}")
         }
         _ => e.to_string(),

@@ -16,11 +16,14 @@
 //!   then solves any problem that fits without allocating.
 //!
 //! Both run the same algorithm, written once over slices and a dimension type (a compile-time
-//! constant for the fixed-size solver). A solve returns a [`Solution`] (x, multipliers in
-//! OSQP's sign convention, active set, objective, iterations) or a [`SolveError`] that says why
-//! not: infeasible (with the row at fault and a Farkas certificate), iteration cap, `P` not
-//! positive definite (which pivot), invalid input (which array and entry), or a failed final
-//! KKT check. It never panics on input of the right dimensions, finite or not.
+//! constant for the fixed-size solver), on buffers defined once for both. A solve returns a
+//! [`Solution`] (x, multipliers in OSQP's sign convention, active set, objective,
+//! iterations, and the [`Status`] that says what it holds) or a [`SolveError`] that says why
+//! not: infeasible (with the row at fault and a Farkas certificate), unbounded (with a
+//! direction of descent), an iteration cap, `P` not positive semidefinite (which pivot),
+//! invalid input (which array and entry), or an answer that failed its final check (and
+//! why). It never panics, and never calls an answer optimal that does not pass the KKT
+//! check at the stated tolerances ([`Settings`]).
 //!
 //! ## The algorithm
 //!
@@ -38,8 +41,8 @@
 //!    notion of "dependent" serves both the step and the add, and every add and drop counts
 //!    toward the iteration cap.
 //! 5. Multipliers to the output convention, the objective, and a KKT check at the stated
-//!    tolerances ([`Settings::primal_tolerance`], [`Settings::kkt_tolerance`]); a failure is
-//!    [`SolveError::Inaccurate`], never "optimal".
+//!    tolerances ([`Settings::eps_abs`], [`Settings::eps_rel`]); a failure is
+//!    [`SolveError::Inaccurate`] with its [`Inaccuracy`], never "optimal".
 //!
 //! ```
 //! use qp_dual::{FixedProblem, FixedSolver, SolveError, Constraint};
@@ -63,6 +66,15 @@
 //! ```
 #![no_std]
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
+/// The README's examples, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 mod active_set;
 mod factor;
@@ -70,12 +82,13 @@ mod fixed;
 mod linalg;
 mod problem;
 mod status;
+mod workspace;
 
 #[cfg(feature = "alloc")]
 mod dynamic;
 #[cfg(any(feature = "nalgebra", feature = "faer"))]
 mod interop;
-#[cfg(feature = "cli")]
+#[cfg(feature = "json")]
 pub mod json;
 #[cfg(feature = "alloc")]
 mod owned;
@@ -83,8 +96,8 @@ mod owned;
 pub use fixed::{FixedProblem, FixedSolver};
 pub use problem::{Problem, INFINITY_BOUND, SYMMETRY_TOLERANCE};
 pub use status::{
-    Constraint, Field, InitialActiveSet, InputError, InputErrorKind, Settings, Solution,
-    SolveError, WarmStart,
+    Constraint, Field, Inaccuracy, InitialActiveSet, InputError, InputErrorKind, Settings,
+    Solution, SolveError, Status, WarmStart,
 };
 
 #[cfg(feature = "alloc")]

@@ -14,10 +14,11 @@ use crate::linalg::all_finite;
 use crate::status::{Field, InputError, InputErrorKind};
 
 /// Bounds with magnitude at or above this value are treated as infinite (as in OSQP and
-/// qp-json.md).
+/// the qp-json format, `docs/qp-json.md`).
 pub const INFINITY_BOUND: f64 = 1e20;
 
-/// Tolerance of the symmetry check on `P`, relative to its largest diagonal entry.
+/// Tolerance of the symmetry check on `P`, relative to its largest entry `max |P_ij|`: the
+/// one rule for the solvers and the qp-json reader.
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 
 /// A QP as borrowed, row-major slices. The runtime-sized front-end takes this directly; the
@@ -107,9 +108,9 @@ impl<'a> Problem<'a> {
         }
     }
 
-    /// Checks lengths, finiteness, symmetry of `P` and the order of every pair of bounds.
-    /// `check_hessian = false` skips `P` (a warm re-solve that reuses its factorization).
-    pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
+    /// Checks that every array has the length that `n`, `me = b.len()` and `mi = l.len()`
+    /// call for (`lb` and `ub` both empty, or both of length `n`).
+    pub fn check_lengths(&self) -> Result<(), InputError> {
         let n = self.n;
         let (me, mi) = (self.me(), self.mi());
         check_len(Field::P, self.p.len(), n * n)?;
@@ -121,6 +122,23 @@ impl<'a> Problem<'a> {
             check_len(Field::Lb, self.lb.len(), n)?;
             check_len(Field::Ub, self.ub.len(), n)?;
         }
+        Ok(())
+    }
+
+    /// [`check_lengths`](Self::check_lengths), and the dimensions are exactly `n`, `me`,
+    /// `mi` (what a fixed-size problem needs).
+    pub fn check_dimensions(&self, n: usize, me: usize, mi: usize) -> Result<(), InputError> {
+        check_len(Field::Q, self.n, n)?;
+        check_len(Field::B, self.me(), me)?;
+        check_len(Field::L, self.mi(), mi)?;
+        self.check_lengths()
+    }
+
+    /// Checks lengths, finiteness, symmetry of `P` and the order of every pair of bounds.
+    /// `check_hessian = false` skips `P` (a warm re-solve that reuses its factorization).
+    pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
+        let n = self.n;
+        self.check_lengths()?;
         if check_hessian {
             check_finite(Field::P, self.p)?;
             check_symmetric(n, self.p)?;
@@ -135,15 +153,12 @@ impl<'a> Problem<'a> {
     }
 }
 
-fn check_len(field: Field, got: usize, expected: usize) -> Result<(), InputError> {
+/// The one length check: `field` has `got` entries where `expected` are needed.
+pub(crate) fn check_len(field: Field, got: usize, expected: usize) -> Result<(), InputError> {
     if got == expected {
         Ok(())
     } else {
-        Err(InputError {
-            field,
-            index: 0,
-            kind: InputErrorKind::WrongLength { expected, got },
-        })
+        Err(InputError::wrong_length(field, expected, got))
     }
 }
 
@@ -162,9 +177,9 @@ fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
 }
 
 fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
-    // Relative to the largest diagonal entry (for a positive definite P no entry is larger);
-    // one branch-free pass, then a search only if something is off.
-    let scale = (0..n).fold(0.0f64, |m, i| m.max(p[i * n + i].abs()));
+    // Relative to the largest entry; one branch-free pass, then a search only if something
+    // is off.
+    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let tol = SYMMETRY_TOLERANCE * scale;
     // Fast path: the sum of squared differences bounds the largest one.
     // Four independent sums: one running sum would wait on every add's latency.

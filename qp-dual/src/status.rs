@@ -1,11 +1,13 @@
-//! What a solve returns: the solution view, the settings, and errors that name the entry at
-//! fault.
+//! What a solve returns: the solution view and its [`Status`], the settings, and errors that
+//! name the entry at fault.
 
 use core::fmt;
 
 /// One side of one row of the problem: the unit the active set is made of.
 ///
-/// Indices are 0-based row numbers (or variable numbers for bounds).
+/// Indices are 0-based row numbers (or variable numbers for bounds). The five kinds are the
+/// problem's own structure, not an open set, so this enum alone is exhaustive: a match over
+/// it needs no wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Constraint {
     /// Equality row `i`: `A[i] x = b[i]`.
@@ -43,24 +45,95 @@ impl fmt::Display for Constraint {
     }
 }
 
-/// Which array of the problem an [`InputError`] is about (named as in qp-json.md).
+/// What a solve ended with, and so what the [`Solution`] holds.
+///
+/// The strings of [`Status::as_str`] are the `"status"` values of the qp-json format
+/// (`docs/qp-json.md`).
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Status {
+    /// No solve has run yet: the solution holds zeros.
+    Unsolved,
+    /// `x` and the multipliers satisfy the KKT conditions at the stated tolerances.
+    Optimal,
+    /// No point satisfies the constraints to within the primal tolerance: the `y_*` arrays
+    /// hold a Farkas certificate (see [`SolveError::Infeasible`]); `x` means nothing.
+    Infeasible,
+    /// The objective is unbounded below on the feasible set: `x` holds a direction of
+    /// unbounded descent (see [`SolveError::Unbounded`]), not a point.
+    Unbounded,
+    /// An iteration cap was reached (active-set changes or proximal steps): `x` is the last
+    /// iterate, not an optimum.
+    MaxIterations,
+    /// `P` is not positive semidefinite: nothing was solved.
+    NotConvex,
+    /// The input is malformed: nothing was solved.
+    InvalidInput,
+    /// The solver stopped but could not verify its answer (see [`Inaccuracy`]): `x` and the
+    /// multipliers are the unverified answer.
+    Inaccurate,
+}
+
+impl Status {
+    /// The string written in qp-json's `"status"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Unsolved => "unsolved",
+            Status::Optimal => "optimal",
+            Status::Infeasible => "infeasible",
+            Status::Unbounded => "unbounded",
+            Status::MaxIterations => "max_iterations",
+            Status::NotConvex => "not_convex",
+            Status::InvalidInput => "invalid_input",
+            Status::Inaccurate => "inaccurate",
+        }
+    }
+
+    /// The status of a solve that ended with `result`.
+    pub fn of<T>(result: &Result<T, SolveError>) -> Status {
+        match result {
+            Ok(_) => Status::Optimal,
+            Err(e) => e.status(),
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// Which array of the problem an [`InputError`] is about (named as in qp-json).
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Field {
+    /// The Hessian `P`.
     P,
+    /// The linear cost `q`.
     Q,
+    /// The equality matrix `A`.
     A,
+    /// The equality right-hand side `b`.
     B,
+    /// The inequality matrix `C`.
     C,
+    /// The lower sides `l` of the inequality rows.
     L,
+    /// The upper sides `u` of the inequality rows.
     U,
+    /// The lower bounds `lb`.
     Lb,
+    /// The upper bounds `ub`.
     Ub,
     /// The initial active set handed to a warm start.
     ActiveSet,
+    /// A field of [`Settings`] (the kind names which).
+    Settings,
 }
 
 impl Field {
-    /// The key of this array in qp-json.md.
+    /// The key of this array in qp-json (`"settings"` for [`Field::Settings`]).
     pub fn name(self) -> &'static str {
         match self {
             Field::P => "P",
@@ -73,40 +146,60 @@ impl Field {
             Field::Lb => "lb",
             Field::Ub => "ub",
             Field::ActiveSet => "active_set",
+            Field::Settings => "settings",
         }
     }
 
-    fn is_matrix(self) -> bool {
+    /// Whether the field is a matrix (its [`InputError::index`] is row-major).
+    pub fn is_matrix(self) -> bool {
         matches!(self, Field::P | Field::A | Field::C)
     }
 }
 
 /// What is wrong with an entry.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InputErrorKind {
     /// NaN, or an infinity where a finite number is needed.
     NotFinite,
-    /// The array has the wrong length (runtime-sized API).
-    WrongLength { expected: usize, got: usize },
+    /// The array has the wrong length.
+    WrongLength {
+        /// The length the problem's dimensions call for.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
     /// A lower side above its upper side (`l > u` or `lb > ub`); `index` is the row.
     LowerAboveUpper,
     /// A lower side of `+inf` or an upper side of `-inf`: no point can satisfy it.
     InfiniteWrongSide,
-    /// `P[i][j]` and `P[j][i]` differ by more than the symmetry tolerance.
+    /// `P[i][j]` and `P[j][i]` differ by more than [`SYMMETRY_TOLERANCE`](crate::SYMMETRY_TOLERANCE)
+    /// of the largest `|P_ij|`.
     NotSymmetric,
-    /// The problem needs more room than the workspace was made for (`expected` is the
-    /// capacity, `got` the problem's size).
-    TooLarge { expected: usize, got: usize },
+    /// The problem needs more room than the workspace was made for.
+    TooLarge {
+        /// The workspace's capacity.
+        expected: usize,
+        /// The problem's size.
+        got: usize,
+    },
     /// A warm-start constraint that names a row or variable the problem does not have.
     NoSuchRow,
+    /// A setting that is NaN, negative or otherwise unusable (the name of the field).
+    BadSetting {
+        /// The [`Settings`] field at fault.
+        name: &'static str,
+    },
 }
 
 /// Bad input, naming the array and the entry.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct InputError {
+    /// The array at fault.
     pub field: Field,
     /// Flat index into the array (row-major for matrices), or the row for bound pairs.
     pub index: usize,
+    /// What is wrong with it.
     pub kind: InputErrorKind,
 }
 
@@ -116,6 +209,15 @@ impl InputError {
         match self.index.checked_div(n) {
             Some(row) => (row, self.index % n),
             None => (self.index, 0),
+        }
+    }
+
+    /// The error for `field` having `got` entries where `expected` were needed.
+    pub fn wrong_length(field: Field, expected: usize, got: usize) -> Self {
+        InputError {
+            field,
+            index: 0,
+            kind: InputErrorKind::WrongLength { expected, got },
         }
     }
 }
@@ -161,28 +263,128 @@ impl fmt::Display for InputError {
                     "active_set[{i}] names a row or variable the problem does not have"
                 )
             }
+            InputErrorKind::BadSetting { name } => {
+                write!(f, "settings: {name} is NaN, negative or out of range")
+            }
         }
     }
 }
 
-/// Why a solve did not end at an optimum.
+impl core::error::Error for InputError {}
+
+/// Why the final check could not confirm an answer ([`SolveError::Inaccurate`]).
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Inaccuracy {
+    /// The KKT check failed. Each figure is the worst residual divided by its tolerance
+    /// ([`Settings::eps_abs`] plus [`Settings::eps_rel`] times its scale), so a figure
+    /// above 1 failed: `stationarity` for `Px + q + A'y_eq + C'y_ineq + y_bounds = 0`,
+    /// `primal` for the rows, bounds and the active rows' sides (complementarity).
+    Kkt {
+        /// Stationarity residual over its tolerance.
+        stationarity: f64,
+        /// Primal and complementarity residual over its tolerance.
+        primal: f64,
+    },
+    /// A row could not be added to the active set, but the Farkas certificate of that
+    /// contradiction did not verify at the tolerances (rows contradictory only to rounding,
+    /// or overflow): neither infeasibility nor an optimum could be shown.
+    Certificate,
+    /// The answer holds a NaN or an infinity (overflow in the data's arithmetic).
+    NonFinite,
+    /// A step length underflowed or overflowed, so the active set could not change.
+    StepUnderflow,
+}
+
+impl fmt::Display for Inaccuracy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Inaccuracy::Kkt {
+                stationarity,
+                primal,
+            } => write!(
+                f,
+                "the KKT check failed: stationarity residual {stationarity:.3e} and primal \
+                 residual {primal:.3e} times their tolerances"
+            ),
+            Inaccuracy::Certificate => f.write_str(
+                "a row could not be added, and the certificate of infeasibility did not \
+                 verify at the tolerances",
+            ),
+            Inaccuracy::NonFinite => f.write_str("the answer holds a NaN or an infinity"),
+            Inaccuracy::StepUnderflow => f.write_str("a step length underflowed"),
+        }
+    }
+}
+
+/// Why a solve did not end at an optimum. [`SolveError::status`] gives the [`Status`] that
+/// the solver's [`solution()`](crate::DynSolver::solution) then carries.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SolveError {
-    /// No point satisfies the constraints. `row` could not be satisfied together with the
-    /// active rows; the solver's `y_*` arrays then hold a Farkas certificate: with them,
-    /// `A'y_eq + C'y_ineq + y_bounds = 0` and
-    /// `b'y_eq + sum(u_i y_i : y_i > 0) + sum(l_i y_i : y_i < 0) + (same for bounds) < 0`.
-    Infeasible { row: Constraint },
-    /// The iteration cap (every add and drop counts) was reached; `x` is the last iterate.
-    MaxIterations { iterations: usize },
-    /// `P` is not (numerically) positive definite: the Cholesky pivot of column `pivot` was
-    /// `value`.
-    NotConvex { pivot: usize, value: f64 },
+    /// No point satisfies the constraints to within the primal tolerance. `row` could not
+    /// be satisfied together with the active rows; the solution's `y_*` arrays hold a Farkas
+    /// certificate, scaled to a largest entry of 1: `A'y_eq + C'y_ineq + y_bounds = 0` (to
+    /// the tolerance) while the support value
+    /// `b'y_eq + sum(u_i y_i : y_i > 0) + sum(l_i y_i : y_i < 0) + (same for bounds)` is below
+    /// `-sum(|y_i| (eps_abs + eps_rel |side_i|))`: no point comes within the tolerance of
+    /// every row.
+    Infeasible {
+        /// The row side that could not be added.
+        row: Constraint,
+    },
+    /// The objective is unbounded below on the feasible set (possible only for a
+    /// semidefinite `P`). The solution's `x` holds the certificate, a direction `d` scaled
+    /// to a largest entry of 1 with `P d = 0`, `q'd < 0`, `A d = 0`, and `d` in the
+    /// recession cone of the rows and bounds (`C_i d <= 0` where `u_i` is finite, `>= 0`
+    /// where `l_i` is, and so on), each to the tolerance.
+    Unbounded,
+    /// The cap on active-set changes (every add and drop counts;
+    /// [`Settings::iteration_cap`]) was reached; `x` is the last iterate.
+    MaxIterations {
+        /// Active-set changes made.
+        iterations: usize,
+    },
+    /// The proximal outer loop for a semidefinite `P` reached
+    /// [`Settings::max_proximal_steps`] without converging (and without a certificate of
+    /// unboundedness); `x` is the last iterate.
+    MaxProximalSteps {
+        /// Proximal steps made.
+        steps: usize,
+        /// Active-set changes made in all of them.
+        iterations: usize,
+    },
+    /// `P` is not (numerically) positive semidefinite: the Cholesky pivot of column `pivot`
+    /// was `value`.
+    NotConvex {
+        /// The column whose pivot failed.
+        pivot: usize,
+        /// The pivot's value.
+        value: f64,
+    },
     /// Bad input: the array and entry at fault.
     InvalidInput(InputError),
-    /// The final KKT check failed: the answer is not optimal to the stated tolerance
-    /// (ill-conditioned data). Residuals are relative to the data's scale.
-    Inaccurate { stationarity: f64, primal: f64 },
+    /// The solver stopped but could not verify its answer; `reason` says why.
+    Inaccurate {
+        /// What failed.
+        reason: Inaccuracy,
+    },
+}
+
+impl SolveError {
+    /// The status a solve that ends with this error reports.
+    pub fn status(&self) -> Status {
+        match self {
+            SolveError::Infeasible { .. } => Status::Infeasible,
+            SolveError::Unbounded => Status::Unbounded,
+            SolveError::MaxIterations { .. } | SolveError::MaxProximalSteps { .. } => {
+                Status::MaxIterations
+            }
+            SolveError::NotConvex { .. } => Status::NotConvex,
+            SolveError::InvalidInput(_) => Status::InvalidInput,
+            SolveError::Inaccurate { .. } => Status::Inaccurate,
+        }
+    }
 }
 
 impl fmt::Display for SolveError {
@@ -194,25 +396,26 @@ impl fmt::Display for SolveError {
                     "infeasible: {row} cannot be satisfied together with the active rows"
                 )
             }
+            SolveError::Unbounded => f.write_str(
+                "unbounded: the objective decreases without bound along a feasible direction",
+            ),
             SolveError::MaxIterations { iterations } => {
                 write!(
                     f,
-                    "stopped after {iterations} active-set changes (the iteration cap)"
+                    "stopped at the iteration cap after {iterations} active-set changes"
                 )
             }
+            SolveError::MaxProximalSteps { steps, iterations } => write!(
+                f,
+                "stopped at the proximal step cap after {steps} proximal steps \
+                 ({iterations} active-set changes) without converging"
+            ),
             SolveError::NotConvex { pivot, value } => write!(
                 f,
-                "P is not positive definite: Cholesky pivot {pivot} is {value:e}"
+                "P is not positive semidefinite: Cholesky pivot {pivot} is {value:e}"
             ),
             SolveError::InvalidInput(e) => write!(f, "invalid input: {e}"),
-            SolveError::Inaccurate {
-                stationarity,
-                primal,
-            } => write!(
-                f,
-                "KKT check failed: relative stationarity residual {stationarity:e}, \
-                 relative primal residual {primal:e}"
-            ),
+            SolveError::Inaccurate { reason } => write!(f, "inaccurate: {reason}"),
         }
     }
 }
@@ -223,83 +426,151 @@ impl From<InputError> for SolveError {
     }
 }
 
-#[cfg(feature = "std")]
-extern crate std;
-#[cfg(feature = "std")]
-impl std::error::Error for SolveError {}
-#[cfg(feature = "std")]
-impl std::error::Error for InputError {}
+impl core::error::Error for SolveError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            SolveError::InvalidInput(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
-/// Solver settings; `Settings::default()` suits most problems.
+/// Solver settings; `Settings::default()` suits most problems. Change fields on a default:
+///
+/// ```
+/// let mut settings = qp_dual::Settings::default();
+/// settings.eps_abs = 1e-7;
+/// assert!(settings.validate().is_ok());
+/// settings.eps_rel = f64::NAN;
+/// assert!(settings.validate().is_err());
+/// ```
+///
+/// # Tolerances
+///
+/// One rule, absolute plus relative as in OSQP and clarabel, decides every test:
+/// - a row side is violated when it is off by more than
+///   `eps_abs + eps_rel (|side| + |row| |x|) + 1e3 eps |row| |q|_inf / (max|P_ii| + rho)`
+///   (2-norms; `rho` is the proximal weight, 0 unless `P` is semidefinite; the last term is
+///   the rounding of iterates computed from the objective's natural length). The loop adds
+///   only violated sides, and the final check holds every row, and every active row's side
+///   (complementarity), to the same test.
+/// - stationarity holds when `|Px + q + A'y_eq + C'y_ineq + y_bounds|_inf <= eps_abs +
+///   eps_rel s`, `s` the largest sum of absolute values of the terms of one component.
+/// - infeasibility and unboundedness are claimed only when their certificates verify at
+///   the same tolerances (see [`SolveError::Infeasible`], [`SolveError::Unbounded`]).
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
     /// Cap on active-set changes (every add and every drop counts). `None`: automatic,
-    /// `10 * (me + mi + 2 n) + 100`.
+    /// [`Settings::iteration_cap`].
     pub max_iterations: Option<usize>,
-    /// A row side counts as violated when it is off by more than
-    /// `primal_tolerance * (|bound| + |row|_2 x_size)`, where
-    /// `x_size = |x|_2 + (1e3 eps / primal_tolerance) |q|_inf / max|P_ii|`: the second term
-    /// is a rounding allowance of `1e3 eps` times the objective's natural length, since the
-    /// iterates are computed by cancellation from quantities of that size. The final check
-    /// uses the same test.
-    pub primal_tolerance: f64,
+    /// Absolute tolerance of the primal, stationarity and certificate tests. Default 1e-12.
+    pub eps_abs: f64,
+    /// Relative tolerance of the same tests. Default 1e-9.
+    pub eps_rel: f64,
     /// A row is linearly dependent on the active rows when its part outside their span is
-    /// below `dependency_tolerance` of its length (both in the metric of `P^-1`).
+    /// below `dependency_tolerance` of its length (both in the metric of `P^-1`). Default
+    /// 1e-10.
     pub dependency_tolerance: f64,
     /// Cholesky pivots below `pivot_tolerance * max |P_ii|` mean "not positive definite"
     /// (condition numbers beyond about `1 / pivot_tolerance` are treated as singular, and go
-    /// to the proximal loop if semidefinite).
+    /// to the proximal loop if semidefinite). Default 1e-12.
     pub pivot_tolerance: f64,
     /// Positive semidefinite `P`: when the Cholesky factorization of `P` fails but that of
-    /// `P + max(100 n eps, 10 pivot_tolerance) max|P_ii| I` succeeds (so `P` is semidefinite up to rounding), solve by
-    /// the proximal-point outer loop with `rho = proximal * max |P_ii|`: each outer step
-    /// solves with `P + rho I` and `q - rho x_k`, warm-started, until `x` stops moving. The
-    /// final KKT check is on the original problem. `0` turns this off (`NotConvex` instead).
+    /// `P` plus a small multiple of the identity succeeds (so `P` is semidefinite up to
+    /// rounding), solve by the proximal-point outer loop: each outer step solves with
+    /// `P + rho I` and `q - rho x_k`, warm-started, until `x` stops moving. `rho` is
+    /// `proximal` times the problem's curvature scale, the larger of `max |P_ii|` and
+    /// `|q|_inf` over the length the rows' sides set. The final check is on the original
+    /// problem. `0` turns this off (`NotConvex` instead). Default 1e-6.
     pub proximal: f64,
-    /// Check KKT at the end and report [`SolveError::Inaccurate`] if it fails.
+    /// Cap on the proximal loop's outer steps. Default 500.
+    pub max_proximal_steps: usize,
+    /// Check KKT at the end and report [`SolveError::Inaccurate`] if it fails. Default true.
     pub verify: bool,
-    /// Relative stationarity tolerance of the final check:
-    /// `|Px + q + A'y_eq + C'y_ineq + y_bounds|_inf <= kkt_tolerance * max_i sum_j |terms_ij|`.
-    pub kkt_tolerance: f64,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: None,
-            primal_tolerance: 1e-9,
+            eps_abs: 1e-12,
+            eps_rel: 1e-9,
             dependency_tolerance: 1e-10,
             pivot_tolerance: 1e-12,
             proximal: 1e-6,
+            max_proximal_steps: 500,
             verify: true,
-            kkt_tolerance: 1e-8,
         }
     }
 }
 
 impl Settings {
-    pub(crate) fn iteration_cap(&self, n: usize, me: usize, mi: usize) -> usize {
+    /// The cap on active-set changes for a problem of `n` variables, `me` equalities and
+    /// `mi` inequality rows: `max_iterations`, or `10 (me + mi + 2 n) + 100`.
+    pub fn iteration_cap(&self, n: usize, me: usize, mi: usize) -> usize {
         self.max_iterations.unwrap_or(10 * (me + mi + 2 * n) + 100)
+    }
+
+    /// Checks that every tolerance is a usable number: finite and nonnegative (`eps_rel`,
+    /// `dependency_tolerance` and `pivot_tolerance` below 1).
+    pub fn validate(&self) -> Result<(), InputError> {
+        let bad = |name| {
+            Err(InputError {
+                field: Field::Settings,
+                index: 0,
+                kind: InputErrorKind::BadSetting { name },
+            })
+        };
+        let fraction = |v: f64| (0.0..1.0).contains(&v);
+        if !(self.eps_abs >= 0.0 && self.eps_abs.is_finite()) {
+            return bad("eps_abs");
+        }
+        if !fraction(self.eps_rel) {
+            return bad("eps_rel");
+        }
+        if !fraction(self.dependency_tolerance) {
+            return bad("dependency_tolerance");
+        }
+        if !fraction(self.pivot_tolerance) {
+            return bad("pivot_tolerance");
+        }
+        if !(self.proximal >= 0.0 && self.proximal.is_finite()) {
+            return bad("proximal");
+        }
+        Ok(())
     }
 }
 
-/// The answer of a solve, borrowed from the solver.
+/// The answer of a solve, borrowed from the solver. [`Solution::status`] says what it
+/// holds: an optimum, a certificate of infeasibility (in the `y_*`) or of unboundedness (in
+/// `x`), or the last iterate.
 ///
-/// Multipliers follow qp-json.md (OSQP's convention): `P x + q + A'y_eq + C'y_ineq +
+/// Multipliers follow the qp-json convention (OSQP's): `P x + q + A'y_eq + C'y_ineq +
 /// y_bounds = 0`; an inequality or bound multiplier is positive where the upper side is
 /// active, negative where the lower side is active, zero where the row is inactive.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug)]
 pub struct Solution<'s> {
+    /// What the solve ended with.
+    pub status: Status,
+    /// The primal solution (see [`Status`] for what it holds otherwise).
     pub x: &'s [f64],
+    /// Multipliers of the equality rows.
     pub y_eq: &'s [f64],
+    /// Multipliers of the inequality rows.
     pub y_ineq: &'s [f64],
+    /// Multipliers of the bounds (all zero when the problem has none).
     pub y_bounds: &'s [f64],
     /// The active rows at the optimum, in the order they were added (equalities first).
     /// Dependent equalities that were skipped are not listed.
     pub active_set: &'s [Constraint],
+    /// `1/2 x'Px + q'x` at `x` (`-inf` for [`Status::Unbounded`]).
     pub objective: f64,
-    /// Active-set changes (adds and drops).
+    /// Active-set changes (adds and drops), over all proximal steps.
     pub iterations: usize,
+    /// Proximal outer steps (0 when `P` is positive definite).
+    pub proximal_steps: usize,
 }
 
 /// What the previous solve left that a new one may reuse (see the solvers' `solve_warm`).
@@ -315,6 +586,7 @@ pub struct WarmStart<'a> {
 /// The active set a warm start begins from. Rows are added in order; one that is dependent
 /// on those before it is skipped, and rows with negative multipliers are then dropped, so
 /// any list gives the answer of a cold start.
+#[non_exhaustive]
 #[derive(Clone, Copy, Debug, Default)]
 pub enum InitialActiveSet<'a> {
     /// Only the equalities (a cold start).

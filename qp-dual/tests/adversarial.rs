@@ -504,8 +504,9 @@ fn zero_rows_with_feasible_sides() {
     assert!((x.iter().sum::<f64>() - 1.0).abs() < 1e-12);
 }
 
-/// Zero rows whose sides exclude 0. Expected: Infeasible at that row, with a certificate
-/// (for an equality, oriented by the sign of `b`).
+/// Zero rows whose sides exclude 0 by more than the tolerance (`eps_abs + eps_rel |side|`).
+/// Expected: Infeasible at that row, with a certificate (for an equality, oriented by the
+/// sign of `b`). Sides that exclude 0 only within the tolerance are the next test's.
 #[test]
 fn zero_rows_with_infeasible_sides() {
     let z = |a: Vec<f64>, b: Vec<f64>, l: Vec<f64>, u: Vec<f64>| Owned {
@@ -523,13 +524,13 @@ fn zero_rows_with_infeasible_sides() {
         u,
         ..Owned::default()
     };
-    // Equality part: 0 = -1, and 0 = 1e-300 (the side is tiny but not zero).
+    // Equality part: 0 = -1, and 0 = 1e-9 (small, but a thousand times the tolerance).
     infeasible(
         &z(vec![0.0; 2], vec![-1.0], vec![], vec![]),
         Some(Constraint::Equality(0)),
     );
     infeasible(
-        &z(vec![0.0; 2], vec![1e-300], vec![], vec![]),
+        &z(vec![0.0; 2], vec![1e-9], vec![], vec![]),
         Some(Constraint::Equality(0)),
     );
     // After a consistent equality.
@@ -551,6 +552,45 @@ fn zero_rows_with_infeasible_sides() {
         &z(vec![0.0; 2], vec![0.0], vec![0.5], vec![INF]),
         Some(Constraint::IneqLower(0)),
     );
+}
+
+/// Zero rows with sides of rounding size, as in public MPC benchmark sets (`0 x <= -1e-17`),
+/// and of any size within `eps_abs` (1e-12 by default), with `x` pushed against ordinary
+/// rows. Expected: Optimal, the same `x` as without the zero rows, no multiplier on them:
+/// every established solver takes them as satisfied. A side beyond `eps_abs` is infeasible
+/// (the previous test); with `eps_abs` raised, it is satisfied again.
+#[test]
+fn zero_rows_with_sides_of_rounding_size_are_feasible() {
+    let base = Owned {
+        n: 2,
+        p: eye(2, 1.0),
+        q: vec![-2.0, -2.0],
+        c: vec![1.0, 1.0],
+        l: vec![-INF],
+        u: vec![1.0],
+        ..Owned::default()
+    };
+    let (x0, ..) = optimal(&base, 1e-12);
+    for side in [-1e-17, 1e-300, -1e-300, -5e-13] {
+        let mut o = base.clone();
+        o.push_equality(&[0.0, 0.0], side);
+        o.push_inequality(&[0.0, 0.0], -INF, side.min(0.0));
+        o.push_inequality(&[0.0, 0.0], side.max(0.0), INF);
+        let (x, y_eq, y_in, _) = optimal(&o, 1e-12);
+        assert_eq!(x, x0, "side {side:e}");
+        assert_eq!(
+            (y_eq[0], y_in[1], y_in[2]),
+            (0.0, 0.0, 0.0),
+            "side {side:e}"
+        );
+    }
+    // 1e-9 is infeasible at the default eps_abs (previous test), feasible at eps_abs = 1e-8.
+    let mut o = base.clone();
+    o.push_inequality(&[0.0, 0.0], -INF, -1e-9);
+    let mut s = solver_for(&o);
+    s.settings.eps_abs = 1e-8;
+    let sol = s.solve(&o.as_problem()).expect("within eps_abs = 1e-8");
+    assert_eq!(sol.x, &x0[..]);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -823,4 +863,180 @@ fn active_rows_hold_at_their_sides_or_the_answer_is_inaccurate() {
         Err(SolveError::Inaccurate { .. }) => {}
         Err(e) => panic!("unexpected {e}"),
     }
+}
+
+/// Fuzz defect D9: a rank-2 `P` at 1e-14, `q` and rows at 1e-8, so the proximal loop runs.
+/// Row 8 of `C` is twice the equality row, with sides `4.27e-14` against `b = 0`: the rows
+/// contradict each other by 4.27e-14, below `eps_abs`. Got (before the proximal weight and
+/// the rounding allowance were scaled to the regularized problem): Optimal with row 8 off by
+/// 30 % of `|row| |x|`, accepted by an allowance of `|q| / max|P_ii| = 2.6e6`. Expected now:
+/// Optimal at this scale with every row within the tolerance, and the same data times 1e7
+/// (a contradiction of 4.27e-7) Infeasible with a certificate.
+#[test]
+fn d9_contradiction_below_eps_abs_is_feasible_and_above_it_infeasible() {
+    let o = Owned {
+        n: 5,
+        p: vec![
+            1.1628515625e-14,
+            1.1580468749999999e-14,
+            1.1580468749999999e-14,
+            1.1580468749999999e-14,
+            1.1580468749999999e-14,
+            1.1580468749999999e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            1.1580468749999999e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            1.1580468749999999e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            1.1580468749999999e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+            2.90703125e-14,
+        ],
+        q: vec![-7.625e-08, -7.625e-08, -7.625e-08, -7.625e-08, -7.625e-08],
+        a: vec![2.5e-08, -7.625e-08, -7.625e-08, -7.625e-08, -7.625e-08],
+        b: vec![0.0],
+        c: vec![
+            -7.625e-08,
+            -7.625e-08,
+            -7.625e-08,
+            -4.375e-09,
+            0.0,
+            -7.625e-08,
+            -7.625e-08,
+            -7.625e-08,
+            -4.375e-09,
+            1.3214131876517655e-16,
+            -7.625e-08,
+            -7.625e-08,
+            -7.625e-08,
+            -4.375e-09,
+            1.322734600839417e-13,
+            1e-08,
+            -6.25e-10,
+            0.0,
+            0.0,
+            0.0,
+            1e-08,
+            -6.25e-10,
+            1.0019512213675875e-17,
+            0.0,
+            0.0,
+            1e-08,
+            1e-08,
+            1e-08,
+            -6.25e-10,
+            0.0,
+            1e-08,
+            1e-08,
+            1e-08,
+            0.0,
+            -2.5e-09,
+            1e-08,
+            1e-08,
+            1e-08,
+            0.0,
+            1e-08,
+            5e-08,
+            -1.525e-07,
+            -1.525e-07,
+            -1.525e-07,
+            -1.525e-07,
+            0.0,
+            1e-08,
+            1e-08,
+            -6.25e-10,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+        l: vec![
+            1.777578125e-14,
+            1.7775781239924222e-14,
+            1.7775771164148666e-14,
+            -7.1484375e-16,
+            -7.148437507639878e-16,
+            -2.23984375e-15,
+            -2.096875e-15,
+            -3.05e-15,
+            4.27e-14,
+            -1.47734375e-15,
+            -0.0,
+            -0.0,
+            -0.0,
+            -0.0,
+        ],
+        u: vec![
+            1.777578125e-14,
+            1.7775781239924222e-14,
+            1.7775771164148666e-14,
+            -7.1484375e-16,
+            -7.148437507639878e-16,
+            -2.23984375e-15,
+            -2.096875e-15,
+            -3.05e-15,
+            4.27e-14,
+            -1.47734375e-15,
+            -0.0,
+            -0.0,
+            -0.0,
+            -0.0,
+        ],
+        ..Owned::default()
+    };
+    let mut s = solver_for(&o);
+    let sol = s.solve(&o.as_problem()).expect("optimal within eps_abs");
+    assert!(sol.proximal_steps > 0);
+    check_kkt(&o.as_problem(), &sol, 1e-9).unwrap();
+    for i in 0..o.mi() {
+        let row = &o.c[i * 5..i * 5 + 5];
+        let cx: f64 = row.iter().zip(sol.x).map(|(a, b)| a * b).sum();
+        assert!(
+            (cx - o.u[i]).abs() <= 1e-13,
+            "row {i}: {cx:e} vs {:e}",
+            o.u[i]
+        );
+    }
+    let mut big = o.clone();
+    for v in big
+        .p
+        .iter_mut()
+        .chain(big.q.iter_mut())
+        .chain(big.a.iter_mut())
+        .chain(big.b.iter_mut())
+        .chain(big.c.iter_mut())
+        .chain(big.l.iter_mut())
+        .chain(big.u.iter_mut())
+    {
+        *v *= 1e7;
+    }
+    infeasible(&big, None);
 }

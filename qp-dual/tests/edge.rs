@@ -8,7 +8,7 @@ mod common;
 use common::{check_certificate, check_kkt, random_problem, Owned, Rng, Shape};
 use qp_dual::{
     Constraint, DynSolver, Field, FixedProblem, FixedSolver, InitialActiveSet, InputErrorKind,
-    Problem, SolveError, WarmStart,
+    Problem, SolveError, Status, WarmStart,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -608,4 +608,184 @@ fn active_bounds_hold_exactly() {
     r.unwrap();
     assert_eq!(s.solution().x, &[0.5]);
     assert_eq!(s.solution().active_set, &[Constraint::BoundUpper(0)]);
+}
+
+// ---------------------------------------------------------------------------------------
+// Statuses: what a solution holds
+// ---------------------------------------------------------------------------------------
+
+/// `P = diag(1, 0, 2, 1)`, `q = 1`, no constraints: unbounded along `-e1` (the proximal loop
+/// used to run out and call it the iteration cap). Expected: `Unbounded`, with `x` the
+/// direction `(0, -1, 0, 0)`, which an independent check accepts.
+#[test]
+fn unbounded_semidefinite_problem_has_a_certificate() {
+    let mut p = vec![0.0; 16];
+    for (i, v) in [1.0, 0.0, 2.0, 1.0].into_iter().enumerate() {
+        p[i * 4 + i] = v;
+    }
+    let owned = Owned {
+        n: 4,
+        p,
+        q: vec![1.0; 4],
+        ..Owned::default()
+    };
+    let (s, r) = solve(&owned);
+    assert_eq!(r, Err(SolveError::Unbounded));
+    let sol = s.solution();
+    assert_eq!(sol.status, Status::Unbounded);
+    assert_eq!(sol.objective, f64::NEG_INFINITY);
+    common::check_unbounded(&owned.as_problem(), sol.x, 1e-9).unwrap();
+    assert!((sol.x[1] + 1.0).abs() < 1e-12, "{:?}", sol.x);
+    let message = SolveError::Unbounded.to_string();
+    assert!(message.contains("unbounded"), "{message}");
+}
+
+/// Unbounded only along a direction the rows allow: `min x0^2 - x1 - x2` with `x1 - x2 <= 1`,
+/// `x1 >= 0`, `x2 <= 3`: `x1` and `x2` can grow together only while `x2 <= 3`, so the problem
+/// is bounded; dropping the bound on `x2` makes it unbounded along `(0, 1, 1) / 1`.
+#[test]
+fn unbounded_along_the_recession_cone_only() {
+    let mut owned = Owned {
+        n: 3,
+        p: vec![2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        q: vec![0.0, -1.0, -1.0],
+        c: vec![0.0, 1.0, -1.0],
+        l: vec![-INF],
+        u: vec![1.0],
+        lb: vec![-INF, 0.0, -INF],
+        ub: vec![INF, INF, 3.0],
+        ..Owned::default()
+    };
+    let (s, r) = solve(&owned);
+    r.unwrap_or_else(|e| panic!("bounded: {e}"));
+    let sol = s.solution();
+    check_kkt(&owned.as_problem(), &sol, 1e-8).unwrap();
+    assert!((sol.x[1] - 4.0).abs() < 1e-6 && (sol.x[2] - 3.0).abs() < 1e-6);
+    owned.ub = vec![INF; 3];
+    let (s, r) = solve(&owned);
+    assert_eq!(r, Err(SolveError::Unbounded));
+    let d = s.solution().x;
+    common::check_unbounded(&owned.as_problem(), d, 1e-9).unwrap();
+    assert!(
+        (d[1] - 1.0).abs() < 1e-6 && (d[2] - 1.0).abs() < 1e-6,
+        "{d:?}"
+    );
+}
+
+/// A semidefinite problem whose proximal loop needs more steps than allowed: the error and
+/// its message name the proximal step cap, not the iteration cap; `x` is the last iterate.
+#[test]
+fn proximal_step_cap_is_named() {
+    // HS51-like: bounded, but the loop needs a few steps.
+    let owned = Owned {
+        n: 2,
+        p: vec![1.0, -1.0, -1.0, 1.0],
+        q: vec![0.0, -1.0],
+        a: vec![1.0, 1.0],
+        b: vec![1.0],
+        lb: vec![-INF, -INF],
+        ub: vec![INF, 0.7],
+        ..Owned::default()
+    };
+    let mut s = DynSolver::new(2, 1, 0);
+    let sol = s
+        .solve(&owned.as_problem())
+        .expect("converges with the default cap");
+    assert!(
+        sol.proximal_steps > 1,
+        "{} proximal steps",
+        sol.proximal_steps
+    );
+    check_kkt(&owned.as_problem(), &sol, 1e-8).unwrap();
+    s.settings.max_proximal_steps = 1;
+    let err = s.solve(&owned.as_problem()).unwrap_err();
+    assert!(
+        matches!(err, SolveError::MaxProximalSteps { steps: 1, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("proximal step cap"), "{err}");
+    assert_eq!(s.solution().status, Status::MaxIterations);
+}
+
+/// The solution says what it holds, before any solve and after each kind of end.
+#[test]
+fn solution_status_follows_the_solve() {
+    let mut s = DynSolver::new(1, 0, 1);
+    assert_eq!(s.solution().status, Status::Unsolved);
+    let ok = Problem {
+        n: 1,
+        p: &[1.0],
+        q: &[-1.0],
+        c: &[1.0],
+        l: &[-INF],
+        u: &[0.5],
+        ..Problem::EMPTY
+    };
+    assert_eq!(s.solve(&ok).unwrap().status, Status::Optimal);
+    let infeasible = Problem {
+        l: &[2.0],
+        u: &[1.5],
+        ..ok
+    };
+    let err = s.solve(&infeasible).unwrap_err();
+    assert_eq!(err.status(), Status::InvalidInput);
+    assert_eq!(s.solution().status, Status::InvalidInput);
+    let empty_side = Problem {
+        c: &[0.0],
+        l: &[1.0],
+        u: &[INF],
+        ..ok
+    };
+    let err = s.solve(&empty_side).unwrap_err();
+    assert!(matches!(err, SolveError::Infeasible { .. }));
+    assert_eq!(s.solution().status, Status::Infeasible);
+    let too_big = Problem {
+        n: 2,
+        p: &[1.0, 0.0, 0.0, 1.0],
+        q: &[0.0, 0.0],
+        ..Problem::EMPTY
+    };
+    assert!(s.solve(&too_big).is_err());
+    assert_eq!(s.solution().status, Status::InvalidInput);
+}
+
+/// A NaN or negative tolerance is invalid input naming the setting, not a solve with
+/// meaningless tests.
+#[test]
+fn bad_settings_are_invalid_input() {
+    let owned = base();
+    type Spoil = fn(&mut qp_dual::Settings);
+    let cases: [(&str, Spoil); 5] = [
+        ("eps_abs", |s| s.eps_abs = f64::NAN),
+        ("eps_abs", |s| s.eps_abs = -1.0),
+        ("eps_rel", |s| s.eps_rel = 1.0),
+        ("dependency_tolerance", |s| s.dependency_tolerance = -1e-3),
+        ("pivot_tolerance", |s| s.pivot_tolerance = f64::NAN),
+    ];
+    for (name, spoil) in cases {
+        let mut s = DynSolver::new(owned.n, owned.b.len(), owned.l.len());
+        spoil(&mut s.settings);
+        let err = s.solve(&owned.as_problem()).unwrap_err();
+        assert_eq!(
+            err,
+            SolveError::InvalidInput(qp_dual::InputError {
+                field: Field::Settings,
+                index: 0,
+                kind: InputErrorKind::BadSetting { name },
+            })
+        );
+        assert!(err.to_string().contains(name), "{err}");
+    }
+}
+
+/// Errors are `core::error::Error`s (usable with `?` into `Box<dyn Error>`), and an input
+/// error is the source of the solve error that carries it.
+#[test]
+fn errors_implement_error() {
+    use core::error::Error;
+    let e = SolveError::InvalidInput(qp_dual::InputError::wrong_length(Field::Q, 2, 3));
+    let source = e.source().expect("the input error");
+    assert_eq!(source.to_string(), "q has length 3, expected 2");
+    let boxed: Box<dyn Error> = Box::new(e);
+    assert!(boxed.to_string().starts_with("invalid input"));
 }

@@ -33,9 +33,13 @@ fn finite_upper(v: f64) -> bool {
     v < INFINITY_BOUND
 }
 
-/// KKT at relative tolerance `tol`: stationarity (relative to the largest sum of absolute
-/// terms), primal feasibility and complementarity (relative to |bound| + |row| |x|), and the
-/// multiplier signs.
+/// The solver's documented default absolute tolerance (`Settings::eps_abs`): row sides
+/// within it count as satisfied, whatever the data's scale.
+pub const EPS_ABS: f64 = 1e-12;
+
+/// KKT at relative tolerance `tol` plus the absolute [`EPS_ABS`]: stationarity (relative to
+/// the largest sum of absolute terms), primal feasibility and complementarity (relative to
+/// |bound| + |row| |x|), and the multiplier signs.
 pub fn check_kkt(prob: &Problem, sol: &Solution, tol: f64) -> Result<(), String> {
     let n = prob.n;
     let x = sol.x;
@@ -76,7 +80,7 @@ pub fn check_kkt(prob: &Problem, sol: &Solution, tol: f64) -> Result<(), String>
         return Err(format!("stationarity residual {stat:e} > {tol:e}"));
     }
     // Primal feasibility and complementarity, row by row.
-    let rel_tol = |bound: f64, rnorm: f64| tol * (bound.abs() + rnorm * xnorm + 1e-300);
+    let rel_tol = |bound: f64, rnorm: f64| EPS_ABS + tol * (bound.abs() + rnorm * xnorm);
     for i in 0..prob.me() {
         let r = row(prob.a, n, i);
         let v = dotp(r, x) - prob.b[i];
@@ -352,4 +356,55 @@ pub fn random_problem(rng: &mut Rng, s: Shape) -> (Owned, Vec<f64>) {
         },
         x0,
     )
+}
+
+/// A certificate of unboundedness in `d`: `|d|_inf = 1`, `P d = 0` (to `tol` of `max |P|`),
+/// `q'd < 0`, `A d = 0` and `d` in the recession cone of every finite side and bound (to
+/// `tol` of the row's 1-norm).
+pub fn check_unbounded(prob: &Problem, d: &[f64], tol: f64) -> Result<(), String> {
+    let n = prob.n;
+    let dmax = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if (dmax - 1.0).abs() > 1e-12 {
+        return Err(format!("|d|_inf = {dmax}, expected 1"));
+    }
+    let pmax = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for i in 0..n {
+        let pd = dotp(row(prob.p, n, i), d);
+        if pd.abs() > tol * pmax {
+            return Err(format!("(P d)[{i}] = {pd:e}"));
+        }
+    }
+    let qd = dotp(prob.q, d);
+    if !(qd < 0.0) {
+        return Err(format!("q'd = {qd:e} is not negative"));
+    }
+    let norm1 = |r: &[f64]| r.iter().map(|v| v.abs()).sum::<f64>();
+    for i in 0..prob.me() {
+        let r = row(prob.a, n, i);
+        let ad = dotp(r, d);
+        if ad.abs() > tol * norm1(r) {
+            return Err(format!("(A d)[{i}] = {ad:e}"));
+        }
+    }
+    for i in 0..prob.mi() {
+        let r = row(prob.c, n, i);
+        let cd = dotp(r, d);
+        if finite_lower(prob.l[i]) && cd < -tol * norm1(r) {
+            return Err(format!("(C d)[{i}] = {cd:e} leaves the lower side"));
+        }
+        if finite_upper(prob.u[i]) && cd > tol * norm1(r) {
+            return Err(format!("(C d)[{i}] = {cd:e} leaves the upper side"));
+        }
+    }
+    if !prob.lb.is_empty() {
+        for j in 0..n {
+            if finite_lower(prob.lb[j]) && d[j] < -tol {
+                return Err(format!("d[{j}] = {:e} leaves the lower bound", d[j]));
+            }
+            if finite_upper(prob.ub[j]) && d[j] > tol {
+                return Err(format!("d[{j}] = {:e} leaves the upper bound", d[j]));
+            }
+        }
+    }
+    Ok(())
 }
