@@ -557,10 +557,23 @@ fn records_for_every_status() {
     assert_eq!(rec.status, Status::InvalidInput);
     assert!(rec.message.contains("P[1][1]"), "{}", rec.message);
 
+    // Unbounded: x holds the direction, no objective, a message that says so.
+    let mut qp = DenseProblem::new(2);
+    qp.p = vec![1.0, 0.0, 0.0, 0.0];
+    qp.q = vec![0.0, -1.0];
+    qp.set_bound(1, 0.0, f64::INFINITY);
+    let rec = json::solve(&qp, Some("ray"));
+    assert_eq!(rec.status, Status::Unbounded);
+    assert_eq!(rec.x.as_deref(), Some(&[0.0, 1.0][..]));
+    assert!(rec.objective.is_none());
+    assert!(rec.message.contains("direction"), "{}", rec.message);
+    assert_eq!(rec.to_json()["status"], "unbounded");
+
     // Every status string.
     let names: Vec<&str> = [
         Status::Optimal,
         Status::Infeasible,
+        Status::Unbounded,
         Status::MaxIterations,
         Status::NotConvex,
         Status::InvalidInput,
@@ -574,6 +587,7 @@ fn records_for_every_status() {
         [
             "optimal",
             "infeasible",
+            "unbounded",
             "max_iterations",
             "not_convex",
             "invalid_input",
