@@ -3,6 +3,7 @@
 
 use crate::active_set::solve_with;
 use crate::problem::Problem;
+use crate::scalar::Real;
 use crate::status::{
     Field, InputError, InputErrorKind, Settings, Solution, SolveError, Status, WarmStart,
 };
@@ -26,17 +27,28 @@ use crate::workspace::{Heap, Workspace};
 /// assert!((sol.x[0] - 0.0).abs() < 1e-12 && (sol.x[1] - 1.0).abs() < 1e-12);
 /// assert!(sol.y_ineq[0] > 0.0); // the upper side is active
 /// ```
+///
+/// `DynSolver<f32>` solves `Problem<f32>` in single precision, with [`Settings`] scaled to it.
 #[derive(Clone, Debug)]
-pub struct DynSolver {
+pub struct DynSolver<T: Real = f64> {
     /// The settings every solve uses.
-    pub settings: Settings,
+    pub settings: Settings<T>,
     max: (usize, usize, usize),
-    workspace: Workspace<Heap>,
+    workspace: Workspace<T, Heap>,
 }
 
-impl DynSolver {
-    /// A workspace for problems up to the given sizes, with default settings.
+impl DynSolver<f64> {
+    /// A workspace for problems up to the given sizes, with default settings (`f64`; see
+    /// [`DynSolver::with_capacity`] for `f32`).
     pub fn new(max_n: usize, max_me: usize, max_mi: usize) -> Self {
+        Self::with_capacity(max_n, max_me, max_mi)
+    }
+}
+
+impl<T: Real> DynSolver<T> {
+    /// A workspace for problems up to the given sizes, with default settings, in any
+    /// scalar: `DynSolver::<f32>::with_capacity(n, me, mi)`.
+    pub fn with_capacity(max_n: usize, max_me: usize, max_mi: usize) -> Self {
         DynSolver {
             settings: Settings::default(),
             max: (max_n, max_me, max_mi),
@@ -50,7 +62,7 @@ impl DynSolver {
     }
 
     /// A cold solve: factor `P`, start from the equalities alone.
-    pub fn solve(&mut self, problem: &Problem) -> Result<Solution<'_>, SolveError> {
+    pub fn solve(&mut self, problem: &Problem<T>) -> Result<Solution<'_, T>, SolveError> {
         self.solve_warm(problem, &WarmStart::default())
     }
 
@@ -58,9 +70,9 @@ impl DynSolver {
     /// It returns the answer of a cold start.
     pub fn solve_warm(
         &mut self,
-        problem: &Problem,
+        problem: &Problem<T>,
         warm: &WarmStart,
-    ) -> Result<Solution<'_>, SolveError> {
+    ) -> Result<Solution<'_, T>, SolveError> {
         if let Err(e) = self.check_capacity(problem) {
             self.workspace.state.status = Status::InvalidInput;
             return Err(e.into());
@@ -72,11 +84,11 @@ impl DynSolver {
     /// [`SolveError::Infeasible`] the multipliers hold the certificate, after
     /// [`SolveError::Unbounded`] `x` holds the direction, after an iteration cap `x` is the
     /// last iterate.
-    pub fn solution(&self) -> Solution<'_> {
+    pub fn solution(&self) -> Solution<'_, T> {
         self.workspace.solution()
     }
 
-    fn check_capacity(&self, problem: &Problem) -> Result<(), InputError> {
+    fn check_capacity(&self, problem: &Problem<T>) -> Result<(), InputError> {
         let (n, me, mi) = self.max;
         let too_large = |field, expected, got| {
             Err(InputError {

@@ -2,52 +2,56 @@
 
 use crate::active_set::solve_with;
 use crate::problem::Problem;
+use crate::scalar::Real;
 use crate::status::{InputError, Settings, Solution, SolveError, WarmStart};
 use crate::workspace::{Fixed, Workspace};
 
 /// A QP with `N` variables, `ME` equality rows and `MI` two-sided inequality rows, stored in
-/// arrays (rows of matrices are inner arrays). Bounds are on every variable; leave a side at
-/// `±inf` (the default) for none.
+/// arrays (rows of matrices are inner arrays), in scalar `T` (`f64` or `f32`). Bounds are on
+/// every variable; leave a side at `±inf` (the default) for none.
 #[derive(Clone, Debug)]
-pub struct FixedProblem<const N: usize, const ME: usize, const MI: usize> {
+pub struct FixedProblem<const N: usize, const ME: usize, const MI: usize, T = f64> {
     /// Hessian, symmetric positive (semi)definite; rows are the inner arrays.
-    pub p: [[f64; N]; N],
+    pub p: [[T; N]; N],
     /// Linear cost.
-    pub q: [f64; N],
+    pub q: [T; N],
     /// Equality rows: `A x = b`.
-    pub a: [[f64; N]; ME],
+    pub a: [[T; N]; ME],
     /// Equality right-hand sides.
-    pub b: [f64; ME],
+    pub b: [T; ME],
     /// Inequality rows: `l <= C x <= u`.
-    pub c: [[f64; N]; MI],
+    pub c: [[T; N]; MI],
     /// Lower sides of the inequality rows (`-inf`: none).
-    pub l: [f64; MI],
+    pub l: [T; MI],
     /// Upper sides of the inequality rows (`+inf`: none).
-    pub u: [f64; MI],
+    pub u: [T; MI],
     /// Lower bounds on `x` (`-inf`: none).
-    pub lb: [f64; N],
+    pub lb: [T; N],
     /// Upper bounds on `x` (`+inf`: none).
-    pub ub: [f64; N],
+    pub ub: [T; N],
 }
 
-impl<const N: usize, const ME: usize, const MI: usize> Default for FixedProblem<N, ME, MI> {
+impl<const N: usize, const ME: usize, const MI: usize, T: Real> Default
+    for FixedProblem<N, ME, MI, T>
+{
     /// All zeros, with every inequality side and bound at infinity (absent).
     fn default() -> Self {
+        let zero = T::ZERO;
         FixedProblem {
-            p: [[0.0; N]; N],
-            q: [0.0; N],
-            a: [[0.0; N]; ME],
-            b: [0.0; ME],
-            c: [[0.0; N]; MI],
-            l: [f64::NEG_INFINITY; MI],
-            u: [f64::INFINITY; MI],
-            lb: [f64::NEG_INFINITY; N],
-            ub: [f64::INFINITY; N],
+            p: [[zero; N]; N],
+            q: [zero; N],
+            a: [[zero; N]; ME],
+            b: [zero; ME],
+            c: [[zero; N]; MI],
+            l: [T::NEG_INFINITY; MI],
+            u: [T::INFINITY; MI],
+            lb: [T::NEG_INFINITY; N],
+            ub: [T::INFINITY; N],
         }
     }
 }
 
-impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
+impl<const N: usize, const ME: usize, const MI: usize, T: Real> FixedProblem<N, ME, MI, T> {
     /// Copies a slice view whose dimensions are exactly `N`, `ME`, `MI` (empty `lb`/`ub`
     /// mean no bounds); a wrong length is an [`InputError`] naming the array.
     ///
@@ -58,7 +62,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
     /// assert_eq!(qp.ub, [0.5]);
     /// assert!(FixedProblem::<2, 0, 0>::from_problem(&view).is_err());
     /// ```
-    pub fn from_problem(view: &Problem) -> Result<Self, InputError> {
+    pub fn from_problem(view: &Problem<T>) -> Result<Self, InputError> {
         view.check_dimensions(N, ME, MI)?;
         let mut qp = Self::default();
         qp.p.as_flattened_mut().copy_from_slice(view.p);
@@ -76,7 +80,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
     }
 
     /// The same data as the slice view the algorithm reads.
-    pub fn as_problem(&self) -> Problem<'_> {
+    pub fn as_problem(&self) -> Problem<'_, T> {
         Problem {
             n: N,
             p: self.p.as_flattened(),
@@ -111,20 +115,25 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedProblem<N, ME, MI> {
 /// assert_eq!(sol.status, Status::Optimal);
 /// assert!((sol.x[0] - 0.0).abs() < 1e-12 && (sol.x[1] - 1.0).abs() < 1e-12);
 /// ```
+///
+/// `FixedSolver<N, ME, MI, f32>` solves `FixedProblem<N, ME, MI, f32>` in single precision,
+/// with [`Settings`] scaled to it.
 #[derive(Clone, Debug)]
-pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize> {
+pub struct FixedSolver<const N: usize, const ME: usize, const MI: usize, T: Real = f64> {
     /// The settings every solve uses.
-    pub settings: Settings,
-    workspace: Workspace<Fixed<N, ME, MI>>,
+    pub settings: Settings<T>,
+    workspace: Workspace<T, Fixed<N, ME, MI>>,
 }
 
-impl<const N: usize, const ME: usize, const MI: usize> Default for FixedSolver<N, ME, MI> {
+impl<const N: usize, const ME: usize, const MI: usize, T: Real> Default
+    for FixedSolver<N, ME, MI, T>
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
+impl<const N: usize, const ME: usize, const MI: usize, T: Real> FixedSolver<N, ME, MI, T> {
     /// A solver with default settings.
     pub fn new() -> Self {
         FixedSolver {
@@ -134,7 +143,10 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
     }
 
     /// A cold solve: factor `P`, start from the equalities alone.
-    pub fn solve(&mut self, problem: &FixedProblem<N, ME, MI>) -> Result<Solution<'_>, SolveError> {
+    pub fn solve(
+        &mut self,
+        problem: &FixedProblem<N, ME, MI, T>,
+    ) -> Result<Solution<'_, T>, SolveError> {
         self.solve_warm(problem, &WarmStart::default())
     }
 
@@ -142,9 +154,9 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
     /// It returns the answer of a cold start.
     pub fn solve_warm(
         &mut self,
-        problem: &FixedProblem<N, ME, MI>,
+        problem: &FixedProblem<N, ME, MI, T>,
         warm: &WarmStart,
-    ) -> Result<Solution<'_>, SolveError> {
+    ) -> Result<Solution<'_, T>, SolveError> {
         solve_with(
             &mut self.workspace,
             &problem.as_problem(),
@@ -157,7 +169,7 @@ impl<const N: usize, const ME: usize, const MI: usize> FixedSolver<N, ME, MI> {
     /// [`SolveError::Infeasible`] the multipliers hold the certificate, after
     /// [`SolveError::Unbounded`] `x` holds the direction, after an iteration cap `x` is the
     /// last iterate.
-    pub fn solution(&self) -> Solution<'_> {
+    pub fn solution(&self) -> Solution<'_, T> {
         self.workspace.solution()
     }
 }

@@ -65,7 +65,8 @@
 //! # Ok::<(), SolveError>(())
 //! ```
 #![no_std]
-#![forbid(unsafe_code)]
+// `unsafe` only in `simd.rs` (x86 intrinsics), which allows it for itself.
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 #[cfg(feature = "alloc")]
@@ -77,10 +78,11 @@ extern crate alloc;
 struct ReadmeDoctests;
 
 mod active_set;
-mod factor;
 mod fixed;
-mod linalg;
+mod kernels;
 mod problem;
+mod scalar;
+mod simd;
 mod status;
 mod workspace;
 
@@ -95,6 +97,8 @@ mod owned;
 
 pub use fixed::{FixedProblem, FixedSolver};
 pub use problem::{Problem, INFINITY_BOUND, SYMMETRY_TOLERANCE};
+pub use scalar::Real;
+pub use simd::SimdLevel;
 pub use status::{
     Constraint, Field, Inaccuracy, InitialActiveSet, InputError, InputErrorKind, Settings,
     Solution, SolveError, Status, WarmStart,

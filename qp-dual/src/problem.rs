@@ -10,7 +10,7 @@
 //! Matrices are dense and row-major. A bound whose magnitude is [`INFINITY_BOUND`] or more
 //! counts as absent (so `f64::INFINITY`, `-f64::INFINITY` and `±1e20` all mean "no bound").
 
-use crate::linalg::all_finite;
+use crate::scalar::{Real, Scalar};
 use crate::status::{Field, InputError, InputErrorKind};
 
 /// Bounds with magnitude at or above this value are treated as infinite (as in OSQP and
@@ -18,7 +18,7 @@ use crate::status::{Field, InputError, InputErrorKind};
 pub const INFINITY_BOUND: f64 = 1e20;
 
 /// Tolerance of the symmetry check on `P`, relative to its largest entry `max |P_ij|`: the
-/// one rule for the solvers and the qp-json reader.
+/// one rule for the solvers and the qp-json reader (for `f32` data, `1e3 eps` if larger).
 pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 
 /// A QP as borrowed, row-major slices. The runtime-sized front-end takes this directly; the
@@ -35,32 +35,32 @@ pub const SYMMETRY_TOLERANCE: f64 = 1e-10;
 /// assert_eq!(problem.mi(), 1);
 /// ```
 #[derive(Clone, Copy, Debug)]
-pub struct Problem<'a> {
+pub struct Problem<'a, T = f64> {
     /// Number of variables.
     pub n: usize,
-    /// Hessian, `n * n`, row-major, symmetric positive definite.
-    pub p: &'a [f64],
+    /// Hessian, `n * n`, row-major, symmetric positive (semi)definite.
+    pub p: &'a [T],
     /// Linear cost, `n`.
-    pub q: &'a [f64],
+    pub q: &'a [T],
     /// Equality matrix, `me * n`, row-major.
-    pub a: &'a [f64],
+    pub a: &'a [T],
     /// Equality right-hand side, `me`.
-    pub b: &'a [f64],
+    pub b: &'a [T],
     /// Inequality matrix, `mi * n`, row-major.
-    pub c: &'a [f64],
+    pub c: &'a [T],
     /// Lower sides of the inequality rows, `mi` (`-inf` for none).
-    pub l: &'a [f64],
+    pub l: &'a [T],
     /// Upper sides of the inequality rows, `mi` (`+inf` for none).
-    pub u: &'a [f64],
+    pub u: &'a [T],
     /// Lower bounds on `x`: empty, or `n` (`-inf` for none).
-    pub lb: &'a [f64],
+    pub lb: &'a [T],
     /// Upper bounds on `x`: empty, or `n` (`+inf` for none).
-    pub ub: &'a [f64],
+    pub ub: &'a [T],
 }
 
-impl<'a> Problem<'a> {
+impl<T> Problem<'static, T> {
     /// A problem with no variables and no rows, to fill with struct-update syntax.
-    pub const EMPTY: Problem<'static> = Problem {
+    pub const EMPTY: Problem<'static, T> = Problem {
         n: 0,
         p: &[],
         q: &[],
@@ -72,7 +72,9 @@ impl<'a> Problem<'a> {
         lb: &[],
         ub: &[],
     };
+}
 
+impl<T: Real> Problem<'_, T> {
     /// Number of equality rows.
     pub fn me(&self) -> usize {
         self.b.len()
@@ -90,9 +92,9 @@ impl<'a> Problem<'a> {
 
     /// Lower bound of variable `j` (`-inf` when the problem has no bounds).
     #[inline]
-    pub(crate) fn lower_bound(&self, j: usize) -> f64 {
+    pub(crate) fn lower_bound(&self, j: usize) -> T {
         if self.lb.is_empty() {
-            f64::NEG_INFINITY
+            T::NEG_INFINITY
         } else {
             self.lb[j]
         }
@@ -100,9 +102,9 @@ impl<'a> Problem<'a> {
 
     /// Upper bound of variable `j` (`+inf` when the problem has no bounds).
     #[inline]
-    pub(crate) fn upper_bound(&self, j: usize) -> f64 {
+    pub(crate) fn upper_bound(&self, j: usize) -> T {
         if self.ub.is_empty() {
-            f64::INFINITY
+            T::INFINITY
         } else {
             self.ub[j]
         }
@@ -162,8 +164,20 @@ pub(crate) fn check_len(field: Field, got: usize, expected: usize) -> Result<(),
     }
 }
 
-fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
-    if all_finite(values) {
+fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
+    // `v * 0` is NaN exactly for an infinity or a NaN: one vectorisable pass first.
+    let mut acc = [T::ZERO; 4];
+    let chunks = values.chunks_exact(4);
+    let tail = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            acc[k] += c[k] * T::ZERO;
+        }
+    }
+    for &v in tail {
+        acc[0] += v * T::ZERO;
+    }
+    if (acc[0] + acc[1]) + (acc[2] + acc[3]) == T::ZERO {
         return Ok(());
     }
     match values.iter().position(|v| !v.is_finite()) {
@@ -176,14 +190,14 @@ fn check_finite(field: Field, values: &[f64]) -> Result<(), InputError> {
     }
 }
 
-fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
+fn check_symmetric<T: Real>(n: usize, p: &[T]) -> Result<(), InputError> {
     // Relative to the largest entry; one branch-free pass, then a search only if something
     // is off.
-    let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let tol = SYMMETRY_TOLERANCE * scale;
+    let scale = p.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
+    let tol = T::from_f64(SYMMETRY_TOLERANCE).max(T::from_f64(1e3) * T::EPSILON) * scale;
     // Fast path: the sum of squared differences bounds the largest one.
     // Four independent sums: one running sum would wait on every add's latency.
-    let mut acc = [0.0f64; 4];
+    let mut acc = [T::ZERO; 4];
     for i in 0..n {
         let row = &p[i * n..i * n + i];
         let mut j = 0;
@@ -202,7 +216,8 @@ fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
     let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     // Only while tol^2 neither underflows nor overflows: else the squares can hide a
     // difference (1e-300 squares to 0, 1e300 to inf = tol^2).
-    if (tol * tol).is_normal() && sum <= tol * tol {
+    let tol2 = tol * tol;
+    if tol2.is_finite() && tol2 >= T::MIN_POSITIVE && sum <= tol2 {
         return Ok(());
     }
     for i in 0..n {
@@ -220,11 +235,11 @@ fn check_symmetric(n: usize, p: &[f64]) -> Result<(), InputError> {
 }
 
 /// `lower[i] <= upper[i]`, no NaN, no `+inf` lower side, no `-inf` upper side.
-fn check_sides(
+fn check_sides<T: Real>(
     lower_field: Field,
     upper_field: Field,
-    lower: &[f64],
-    upper: &[f64],
+    lower: &[T],
+    upper: &[T],
 ) -> Result<(), InputError> {
     for (i, (&lo, &hi)) in lower.iter().zip(upper).enumerate() {
         let err = |field, kind| {
@@ -240,10 +255,10 @@ fn check_sides(
         if hi.is_nan() {
             return err(upper_field, InputErrorKind::NotFinite);
         }
-        if lo >= INFINITY_BOUND {
+        if !has_upper(lo) {
             return err(lower_field, InputErrorKind::InfiniteWrongSide);
         }
-        if hi <= -INFINITY_BOUND {
+        if !has_lower(hi) {
             return err(upper_field, InputErrorKind::InfiniteWrongSide);
         }
         if lo > hi {
@@ -253,12 +268,14 @@ fn check_sides(
     Ok(())
 }
 
+/// Whether `v` is a finite lower side (above `-INFINITY_BOUND`).
 #[inline]
-pub(crate) fn has_lower(v: f64) -> bool {
-    v > -INFINITY_BOUND
+pub(crate) fn has_lower<T: Scalar>(v: T) -> bool {
+    v > -T::from_f64(INFINITY_BOUND)
 }
 
+/// Whether `v` is a finite upper side (below `INFINITY_BOUND`).
 #[inline]
-pub(crate) fn has_upper(v: f64) -> bool {
-    v < INFINITY_BOUND
+pub(crate) fn has_upper<T: Scalar>(v: T) -> bool {
+    v < T::from_f64(INFINITY_BOUND)
 }

@@ -2,6 +2,10 @@
 //! name the entry at fault.
 
 use core::fmt;
+use core::marker::PhantomData;
+
+use crate::scalar::Real;
+use crate::simd::SimdLevel;
 
 /// One side of one row of the problem: the unit the active set is made of.
 ///
@@ -435,10 +439,12 @@ impl core::error::Error for SolveError {
     }
 }
 
-/// Solver settings; `Settings::default()` suits most problems. Change fields on a default:
+/// Solver settings for scalar `T` (`f64` unless said otherwise); `Settings::default()` suits
+/// most problems, with tolerances scaled to `T`'s precision ([`Real`]'s constants). Change
+/// fields on a default:
 ///
 /// ```
-/// let mut settings = qp_dual::Settings::default();
+/// let mut settings = qp_dual::Settings::<f64>::default();
 /// settings.eps_abs = 1e-7;
 /// assert!(settings.validate().is_ok());
 /// settings.eps_rel = f64::NAN;
@@ -458,23 +464,30 @@ impl core::error::Error for SolveError {
 ///   eps_rel s`, `s` the largest sum of absolute values of the terms of one component.
 /// - infeasibility and unboundedness are claimed only when their certificates verify at
 ///   the same tolerances (see [`SolveError::Infeasible`], [`SolveError::Unbounded`]).
+///
+/// | setting | `f64` | `f32` |
+/// |---|---|---|
+/// | `eps_abs` | 1e-12 | 1e-7 |
+/// | `eps_rel` | 1e-9 | 1e-5 |
+/// | `dependency_tolerance` | 1e-10 | 1e-5 |
+/// | `pivot_tolerance` | 1e-12 | 1e-6 |
+/// | `proximal` | 1e-6 | 1e-3 |
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Settings {
+pub struct Settings<T = f64> {
     /// Cap on active-set changes (every add and every drop counts). `None`: automatic,
     /// [`Settings::iteration_cap`].
     pub max_iterations: Option<usize>,
-    /// Absolute tolerance of the primal, stationarity and certificate tests. Default 1e-12.
+    /// Absolute tolerance of the primal, stationarity and certificate tests.
     pub eps_abs: f64,
-    /// Relative tolerance of the same tests. Default 1e-9.
+    /// Relative tolerance of the same tests.
     pub eps_rel: f64,
     /// A row is linearly dependent on the active rows when its part outside their span is
-    /// below `dependency_tolerance` of its length (both in the metric of `P^-1`). Default
-    /// 1e-10.
+    /// below `dependency_tolerance` of its length (both in the metric of `P^-1`).
     pub dependency_tolerance: f64,
     /// Cholesky pivots below `pivot_tolerance * max |P_ii|` mean "not positive definite"
     /// (condition numbers beyond about `1 / pivot_tolerance` are treated as singular, and go
-    /// to the proximal loop if semidefinite). Default 1e-12.
+    /// to the proximal loop if semidefinite).
     pub pivot_tolerance: f64,
     /// Positive semidefinite `P`: when the Cholesky factorization of `P` fails but that of
     /// `P` plus a small multiple of the identity succeeds (so `P` is semidefinite up to
@@ -482,30 +495,36 @@ pub struct Settings {
     /// `P + rho I` and `q - rho x_k`, warm-started, until `x` stops moving. `rho` is
     /// `proximal` times the problem's curvature scale, the larger of `max |P_ii|` and
     /// `|q|_inf` over the length the rows' sides set. The final check is on the original
-    /// problem. `0` turns this off (`NotConvex` instead). Default 1e-6.
+    /// problem. `0` turns this off (`NotConvex` instead).
     pub proximal: f64,
     /// Cap on the proximal loop's outer steps. Default 500.
     pub max_proximal_steps: usize,
     /// Check KKT at the end and report [`SolveError::Inaccurate`] if it fails. Default true.
     pub verify: bool,
+    /// Which SIMD kernels to use. Default [`SimdLevel::Auto`]: the widest the CPU has.
+    /// Every level runs the same algorithm; results differ only in rounding.
+    pub simd: SimdLevel,
+    scalar: PhantomData<fn() -> T>,
 }
 
-impl Default for Settings {
+impl<T: Real> Default for Settings<T> {
     fn default() -> Self {
         Settings {
             max_iterations: None,
-            eps_abs: 1e-12,
-            eps_rel: 1e-9,
-            dependency_tolerance: 1e-10,
-            pivot_tolerance: 1e-12,
-            proximal: 1e-6,
+            eps_abs: T::DEFAULT_EPS_ABS,
+            eps_rel: T::DEFAULT_EPS_REL,
+            dependency_tolerance: T::DEFAULT_DEPENDENCY,
+            pivot_tolerance: T::DEFAULT_PIVOT,
+            proximal: T::DEFAULT_PROXIMAL,
             max_proximal_steps: 500,
             verify: true,
+            simd: SimdLevel::Auto,
+            scalar: PhantomData,
         }
     }
 }
 
-impl Settings {
+impl<T> Settings<T> {
     /// The cap on active-set changes for a problem of `n` variables, `me` equalities and
     /// `mi` inequality rows: `max_iterations`, or `10 (me + mi + 2 n) + 100`.
     pub fn iteration_cap(&self, n: usize, me: usize, mi: usize) -> usize {
@@ -551,22 +570,22 @@ impl Settings {
 /// active, negative where the lower side is active, zero where the row is inactive.
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug)]
-pub struct Solution<'s> {
+pub struct Solution<'s, T = f64> {
     /// What the solve ended with.
     pub status: Status,
     /// The primal solution (see [`Status`] for what it holds otherwise).
-    pub x: &'s [f64],
+    pub x: &'s [T],
     /// Multipliers of the equality rows.
-    pub y_eq: &'s [f64],
+    pub y_eq: &'s [T],
     /// Multipliers of the inequality rows.
-    pub y_ineq: &'s [f64],
+    pub y_ineq: &'s [T],
     /// Multipliers of the bounds (all zero when the problem has none).
-    pub y_bounds: &'s [f64],
+    pub y_bounds: &'s [T],
     /// The active rows at the optimum, in the order they were added (equalities first).
     /// Dependent equalities that were skipped are not listed.
     pub active_set: &'s [Constraint],
     /// `1/2 x'Px + q'x` at `x` (`-inf` for [`Status::Unbounded`]).
-    pub objective: f64,
+    pub objective: T,
     /// Active-set changes (adds and drops), over all proximal steps.
     pub iterations: usize,
     /// Proximal outer steps (0 when `P` is positive definite).

@@ -6,7 +6,8 @@
 use core::fmt::Debug;
 
 use crate::active_set::{State, Work};
-use crate::linalg::Dim;
+use crate::kernels::Kernels;
+use crate::scalar::Real;
 use crate::status::{Constraint, Solution};
 
 /// A buffer: an array (fixed-size) or a vector (runtime-sized) viewed as a slice.
@@ -55,30 +56,26 @@ impl<T: Copy + Debug> Slab<T> for alloc::vec::Vec<T> {
     }
 }
 
-/// How the buffers of each size class are stored: `n x n` matrices, and vectors with one
-/// entry per variable, per equality row and per inequality row.
-pub(crate) trait Sizes {
-    type Dim: Dim;
-    type Matrix: Slab<f64>;
-    type PerVariable<T: Copy + Debug>: Slab<T>;
-    type PerEquality<T: Copy + Debug>: Slab<T>;
-    type PerInequality<T: Copy + Debug>: Slab<T>;
-    fn dim(n: usize) -> Self::Dim;
+/// How the buffers of each size class are stored: `n x n` matrices of `T`, and vectors with
+/// one entry per variable, per equality row and per inequality row.
+pub(crate) trait Sizes<T> {
+    type Matrix: Slab<T>;
+    type PerVariable<U: Copy + Debug>: Slab<U>;
+    type PerEquality<U: Copy + Debug>: Slab<U>;
+    type PerInequality<U: Copy + Debug>: Slab<U>;
 }
 
 /// Buffers for `N` variables, `ME` equalities and `MI` inequality rows, in arrays.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Fixed<const N: usize, const ME: usize, const MI: usize>;
 
-impl<const N: usize, const ME: usize, const MI: usize> Sizes for Fixed<N, ME, MI> {
-    type Dim = crate::linalg::Const<N>;
-    type Matrix = [[f64; N]; N];
-    type PerVariable<T: Copy + Debug> = [T; N];
-    type PerEquality<T: Copy + Debug> = [T; ME];
-    type PerInequality<T: Copy + Debug> = [T; MI];
-    fn dim(_n: usize) -> Self::Dim {
-        crate::linalg::Const::<N>
-    }
+impl<T: Copy + Debug, const N: usize, const ME: usize, const MI: usize> Sizes<T>
+    for Fixed<N, ME, MI>
+{
+    type Matrix = [[T; N]; N];
+    type PerVariable<U: Copy + Debug> = [U; N];
+    type PerEquality<U: Copy + Debug> = [U; ME];
+    type PerInequality<U: Copy + Debug> = [U; MI];
 }
 
 /// Buffers of sizes chosen at run time, in vectors.
@@ -87,69 +84,74 @@ impl<const N: usize, const ME: usize, const MI: usize> Sizes for Fixed<N, ME, MI
 pub(crate) struct Heap;
 
 #[cfg(feature = "alloc")]
-impl Sizes for Heap {
-    type Dim = crate::linalg::Runtime;
-    type Matrix = alloc::vec::Vec<f64>;
-    type PerVariable<T: Copy + Debug> = alloc::vec::Vec<T>;
-    type PerEquality<T: Copy + Debug> = alloc::vec::Vec<T>;
-    type PerInequality<T: Copy + Debug> = alloc::vec::Vec<T>;
-    fn dim(n: usize) -> Self::Dim {
-        crate::linalg::Runtime(n)
-    }
+impl<T: Copy + Debug> Sizes<T> for Heap {
+    type Matrix = alloc::vec::Vec<T>;
+    type PerVariable<U: Copy + Debug> = alloc::vec::Vec<U>;
+    type PerEquality<U: Copy + Debug> = alloc::vec::Vec<U>;
+    type PerInequality<U: Copy + Debug> = alloc::vec::Vec<U>;
 }
 
 /// Every buffer the algorithm uses (see [`Work`] for what each one holds), and the scalars
 /// that persist between solves.
 #[derive(Clone, Debug)]
-pub(crate) struct Workspace<S: Sizes> {
+pub(crate) struct Workspace<T: Real, S: Sizes<T>> {
     chol: S::Matrix,
     j: S::Matrix,
     r: S::Matrix,
-    x: S::PerVariable<f64>,
-    d: S::PerVariable<f64>,
-    dual_step: S::PerVariable<f64>,
-    lambda: S::PerVariable<f64>,
+    x: S::PerVariable<T>,
+    d: S::PerVariable<T>,
+    dual_step: S::PerVariable<T>,
+    lambda: S::PerVariable<T>,
+    tmp: S::PerVariable<T>,
     active: S::PerVariable<Constraint>,
     prev_active: S::PerVariable<Constraint>,
     bound_flags: S::PerVariable<u8>,
-    y_bounds: S::PerVariable<f64>,
-    q_shift: S::PerVariable<f64>,
-    x_prev: S::PerVariable<f64>,
-    tau: S::PerVariable<f64>,
+    y_bounds: S::PerVariable<T>,
+    q_shift: S::PerVariable<T>,
+    x_prev: S::PerVariable<T>,
+    tau: S::PerVariable<T>,
     eq_flags: S::PerEquality<u8>,
-    eq_norm: S::PerEquality<f64>,
-    y_eq: S::PerEquality<f64>,
+    eq_accepted: S::PerEquality<bool>,
+    eq_value: S::PerEquality<T>,
+    eq_norm: S::PerEquality<T>,
+    y_eq: S::PerEquality<T>,
     ineq_flags: S::PerInequality<u8>,
-    ineq_norm: S::PerInequality<f64>,
-    y_ineq: S::PerInequality<f64>,
-    pub(crate) state: State,
+    ineq_value: S::PerInequality<T>,
+    ineq_norm: S::PerInequality<T>,
+    y_ineq: S::PerInequality<T>,
+    pub(crate) state: State<T>,
 }
 
-impl<S: Sizes> Workspace<S> {
+impl<T: Real, S: Sizes<T>> Workspace<T, S> {
     /// Buffers for up to `n` variables, `me` equalities and `mi` inequality rows.
     pub(crate) fn new(n: usize, me: usize, mi: usize) -> Self {
         let none = Constraint::Equality(0);
+        let zero = T::ZERO;
         Workspace {
-            chol: Slab::filled(n * n, 0.0),
-            j: Slab::filled(n * n, 0.0),
-            r: Slab::filled(n * n, 0.0),
-            x: Slab::filled(n, 0.0),
-            d: Slab::filled(n, 0.0),
-            dual_step: Slab::filled(n, 0.0),
-            lambda: Slab::filled(n, 0.0),
+            chol: Slab::filled(n * n, zero),
+            j: Slab::filled(n * n, zero),
+            r: Slab::filled(n * n, zero),
+            x: Slab::filled(n, zero),
+            d: Slab::filled(n, zero),
+            dual_step: Slab::filled(n, zero),
+            lambda: Slab::filled(n, zero),
+            tmp: Slab::filled(n, zero),
             active: Slab::filled(n, none),
             prev_active: Slab::filled(n, none),
             bound_flags: Slab::filled(n, 0),
-            y_bounds: Slab::filled(n, 0.0),
-            q_shift: Slab::filled(n, 0.0),
-            x_prev: Slab::filled(n, 0.0),
-            tau: Slab::filled(n, 0.0),
+            y_bounds: Slab::filled(n, zero),
+            q_shift: Slab::filled(n, zero),
+            x_prev: Slab::filled(n, zero),
+            tau: Slab::filled(n, zero),
             eq_flags: Slab::filled(me, 0),
-            eq_norm: Slab::filled(me, 0.0),
-            y_eq: Slab::filled(me, 0.0),
+            eq_accepted: Slab::filled(me, false),
+            eq_value: Slab::filled(me, zero),
+            eq_norm: Slab::filled(me, zero),
+            y_eq: Slab::filled(me, zero),
             ineq_flags: Slab::filled(mi, 0),
-            ineq_norm: Slab::filled(mi, 0.0),
-            y_ineq: Slab::filled(mi, 0.0),
+            ineq_value: Slab::filled(mi, zero),
+            ineq_norm: Slab::filled(mi, zero),
+            y_ineq: Slab::filled(mi, zero),
             state: State {
                 dims: (n, me, mi),
                 ..State::default()
@@ -158,9 +160,10 @@ impl<S: Sizes> Workspace<S> {
     }
 
     /// The buffers as the slices the algorithm works on, for a problem of `n` variables.
-    pub(crate) fn work(&mut self, n: usize) -> Work<'_, S::Dim> {
+    pub(crate) fn work(&mut self, n: usize, k: Kernels) -> Work<'_, T> {
         Work {
-            dim: S::dim(n),
+            n,
+            k,
             chol: self.chol.slice_mut(),
             j: self.j.slice_mut(),
             r: self.r.slice_mut(),
@@ -168,6 +171,7 @@ impl<S: Sizes> Workspace<S> {
             d: &mut self.d.slice_mut()[..n],
             dual_step: &mut self.dual_step.slice_mut()[..n],
             lambda: &mut self.lambda.slice_mut()[..n],
+            tmp: &mut self.tmp.slice_mut()[..n],
             active: self.active.slice_mut(),
             prev_active: self.prev_active.slice_mut(),
             bound_flags: self.bound_flags.slice_mut(),
@@ -176,9 +180,12 @@ impl<S: Sizes> Workspace<S> {
             x_prev: self.x_prev.slice_mut(),
             tau: self.tau.slice_mut(),
             eq_flags: self.eq_flags.slice_mut(),
+            eq_accepted: self.eq_accepted.slice_mut(),
+            eq_value: self.eq_value.slice_mut(),
             eq_norm: self.eq_norm.slice_mut(),
             y_eq: self.y_eq.slice_mut(),
             ineq_flags: self.ineq_flags.slice_mut(),
+            ineq_value: self.ineq_value.slice_mut(),
             ineq_norm: self.ineq_norm.slice_mut(),
             y_ineq: self.y_ineq.slice_mut(),
             state: &mut self.state,
@@ -186,7 +193,7 @@ impl<S: Sizes> Workspace<S> {
     }
 
     /// The last solve's answer.
-    pub(crate) fn solution(&self) -> Solution<'_> {
+    pub(crate) fn solution(&self) -> Solution<'_, T> {
         let (n, me, mi) = self.state.dims;
         Solution {
             status: self.state.status,

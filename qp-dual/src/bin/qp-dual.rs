@@ -1,7 +1,7 @@
 //! `qp-dual`: solve QPs given in the qp-json format (see the `json` module docs).
 //!
 //! ```text
-//! qp-dual solve FILE [--repeat N]
+//! qp-dual solve FILE [--repeat N] [--simd LEVEL]
 //! ```
 //!
 //! Exit status: 0 when the file was read and parsed (whatever the problems' statuses, even
@@ -14,13 +14,14 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use qp_dual::json::{self, JsonProblem, SolutionRecord};
+use qp_dual::SimdLevel;
 use serde_json::{json, Value};
 
 const USAGE: &str = "\
 qp-dual: a dense dual active-set (Goldfarb-Idnani) QP solver
 
 usage:
-    qp-dual solve FILE [--repeat N]
+    qp-dual solve FILE [--repeat N] [--simd LEVEL]
     qp-dual --help
 
     solve FILE      solve the problem(s) in FILE (qp-json format: one problem object or an
@@ -30,6 +31,8 @@ usage:
     --repeat N      also time N complete cold solves of each problem in-process (the
                     factorization of P included, no warm start; one workspace allocated
                     beforehand) and add \"solve_ns\": {\"min\", \"median\", \"max\"}
+    --simd LEVEL    the SIMD kernels: auto (default: the widest the CPU has), portable,
+                    avx2, avx512 (a level the CPU lacks falls back to the best one below it)
 
 exit status: 0 when the file was parsed, whatever the problems' statuses (optimal,
 infeasible, max_iterations, not_convex, invalid_input, inaccurate); 1 when the file could not
@@ -39,6 +42,7 @@ be read or is not JSON; 2 for a usage error
 struct Args {
     file: String,
     repeat: Option<usize>,
+    simd: SimdLevel,
 }
 
 enum Command {
@@ -59,24 +63,43 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
     }
     let mut file = None;
     let mut repeat = None;
+    let mut simd = SimdLevel::Auto;
     while let Some(arg) = iter.next() {
         let arg = arg.as_str();
-        let value = if arg == "--repeat" {
-            Some(
+        // `--name value` or `--name=value`.
+        let mut option = |name: &str| -> Result<Option<String>, String> {
+            if arg == name {
                 iter.next()
-                    .ok_or_else(|| "--repeat needs a number".to_string())?
-                    .as_str(),
-            )
-        } else {
-            arg.strip_prefix("--repeat=")
+                    .map(|v| Some(v.clone()))
+                    .ok_or_else(|| format!("{name} needs a value"))
+            } else {
+                Ok(arg
+                    .strip_prefix(name)
+                    .and_then(|rest| rest.strip_prefix('='))
+                    .map(str::to_string))
+            }
         };
-        if let Some(v) = value {
+        if let Some(v) = option("--repeat")? {
             let n: usize = v
                 .parse()
                 .ok()
                 .filter(|&n| n > 0)
                 .ok_or_else(|| format!("--repeat needs a positive integer, not '{v}'"))?;
             repeat = Some(n);
+            continue;
+        }
+        if let Some(v) = option("--simd")? {
+            simd = match v.as_str() {
+                "auto" => SimdLevel::Auto,
+                "portable" => SimdLevel::Portable,
+                "avx2" => SimdLevel::Avx2,
+                "avx512" => SimdLevel::Avx512,
+                other => {
+                    return Err(format!(
+                        "--simd is one of auto, portable, avx2, avx512, not '{other}'"
+                    ))
+                }
+            };
             continue;
         }
         if arg == "-h" || arg == "--help" {
@@ -91,7 +114,7 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
         file = Some(arg.to_string());
     }
     let file = file.ok_or_else(|| "solve needs a FILE (or - for standard input)".to_string())?;
-    Ok(Command::Solve(Args { file, repeat }))
+    Ok(Command::Solve(Args { file, repeat, simd }))
 }
 
 fn read_input(file: &str) -> Result<String, String> {
@@ -107,7 +130,7 @@ fn read_input(file: &str) -> Result<String, String> {
 }
 
 /// Solves one problem, and times `repeat` more cold solves of it with the same workspace.
-fn solve_one(problem: &JsonProblem, repeat: Option<usize>) -> Value {
+fn solve_one(problem: &JsonProblem, repeat: Option<usize>, simd: SimdLevel) -> Value {
     let dense = match &problem.problem {
         Ok(p) => p,
         Err(e) => {
@@ -117,6 +140,7 @@ fn solve_one(problem: &JsonProblem, repeat: Option<usize>) -> Value {
     };
     let view = dense.as_problem();
     let mut solver = dense.solver();
+    solver.settings.simd = simd;
     let error = solver.solve(&view).err();
     let mut value =
         SolutionRecord::from_solve(problem.name.as_deref(), &view, error, &solver.solution())
@@ -198,7 +222,7 @@ fn main() -> ExitCode {
     let mut solutions: Vec<Value> = document
         .problems()
         .iter()
-        .map(|p| solve_one(p, args.repeat))
+        .map(|p| solve_one(p, args.repeat, args.simd))
         .collect();
     let output = if document.is_array() {
         Value::Array(solutions)

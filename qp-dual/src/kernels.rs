@@ -1,0 +1,1374 @@
+//! The dense kernels of the solver, each written once over an instruction set `S` and a
+//! scalar `T` ([`Lanes`]), and called through [`Kernels`], which runs it on the instruction
+//! set chosen for the solve (portable, AVX2 + FMA, AVX-512; see `simd.rs`).
+//!
+//! The kernels are coarse (a whole factorization, a triangular solve, a product with a
+//! matrix) so that one dispatch pays for `O(n^2)` work. Inside them:
+//! - inner loops run over contiguous memory, a vector of lanes at a time, with the tail
+//!   as one partial (masked) vector;
+//! - independent rows or columns are processed two or four at a time, so that their sums
+//!   proceed in parallel rather than waiting on one add chain (Rust never reassociates a
+//!   floating-point sum, so one accumulator would serialise on the add latency);
+//! - exact zeros are skipped where they are structural (a block-diagonal `P`, rows with
+//!   leading zeros).
+//!
+//! Storage conventions: `P` and `U` (`P = U'U`) row-major with stride `n`, `U`'s diagonal
+//! stored as its reciprocals and `L = U'` in the strict lower triangle (so that both the
+//! rows of `U` and its columns are contiguous); `R` and the Householder vectors column-major with stride `n`
+//! (column `k` holds `R[0..=k, k]`, and for the equality columns the reflector below the
+//! diagonal); the reduced factor `J` column-major with stride `nr`.
+
+use crate::scalar::{Real, Scalar};
+use crate::simd::{dispatch, Isa, Kernel, Lanes, SimdLevel};
+
+/// The kernels bound to the instruction set of one solve.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Kernels {
+    isa: Isa,
+}
+
+impl Kernels {
+    /// The kernels for `level` (the best instruction set the CPU has at or below it).
+    pub(crate) fn new(level: SimdLevel) -> Self {
+        Kernels {
+            isa: Isa::select(level),
+        }
+    }
+}
+
+/// Declares kernels: for each, an argument struct implementing [`Kernel`] (its `run` calls
+/// the generic body in [`imp`]), and a method of [`Kernels`] that dispatches it.
+macro_rules! kernels {
+    ($(
+        $(#[$doc:meta])*
+        fn $name:ident<$lt:lifetime>($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty;
+    )*) => {
+        /// The argument structs of the kernels, one per kernel.
+        #[allow(non_camel_case_types)]
+        mod call {
+            use super::*;
+            $(
+                pub(super) struct $name<$lt, T> {
+                    $(pub(super) $arg: $ty,)*
+                }
+
+                impl<$lt, T: Real> Kernel for $name<$lt, T> {
+                    type Scalar = T;
+                    type Output = $ret;
+                    #[inline(always)]
+                    #[allow(clippy::unused_unit)]
+                    fn run<S: Copy>(self, s: S) -> $ret
+                    where
+                        T: Lanes<S>,
+                    {
+                        imp::$name::<S, T>(s, $(self.$arg),*)
+                    }
+                }
+            )*
+        }
+
+        impl Kernels {
+            $(
+                $(#[$doc])*
+                #[inline]
+                #[allow(clippy::too_many_arguments, clippy::unused_unit)]
+                pub(crate) fn $name<$lt, T: Real>(self, $($arg: $ty),*) -> $ret {
+                    dispatch(self.isa, call::$name { $($arg),* })
+                }
+            )*
+        }
+    };
+}
+
+kernels! {
+    /// `x . y`.
+    fn dot<'a>(x: &'a [T], y: &'a [T]) -> T;
+    /// The Euclidean norm, without overflow or harmful underflow.
+    fn norm2<'a>(x: &'a [T]) -> T;
+    /// `y += alpha x`.
+    fn axpy<'a>(alpha: T, x: &'a [T], y: &'a mut [T]) -> ();
+    /// Whether every entry is finite.
+    fn all_finite<'a>(x: &'a [T]) -> bool;
+    /// `max |x_i|` (0 for an empty slice).
+    fn max_abs<'a>(x: &'a [T]) -> T;
+    /// `out[i] = norm2(row i)` of the `rows x n` row-major `m`.
+    fn row_norms<'a>(m: &'a [T], n: usize, rows: usize, out: &'a mut [T]) -> ();
+    /// `out[i] = (row i) . x` for the `rows x n` row-major `m` (`n = x.len()`).
+    fn gemv<'a>(m: &'a [T], n: usize, rows: usize, x: &'a [T], out: &'a mut [T]) -> ();
+    /// `out[i] = (row i) . x` and `out_abs[i] = sum_j |m_ij x_j|`.
+    fn gemv_abs<'a>(
+        m: &'a [T],
+        n: usize,
+        rows: usize,
+        x: &'a [T],
+        out: &'a mut [T],
+        out_abs: &'a mut [T],
+    ) -> ();
+    /// `out += sum_k y_k (row k)` and `out_abs += sum_k |y_k (row k)|` (rows with `y_k = 0`
+    /// skipped).
+    fn gemv_t_abs<'a>(
+        m: &'a [T],
+        n: usize,
+        y: &'a [T],
+        out: &'a mut [T],
+        out_abs: &'a mut [T],
+    ) -> ();
+    /// `out[0..len] = sum_c v[c] (column c)` of the column-major `m` with stride `len`
+    /// (`v.len()` columns).
+    fn combine_columns<'a>(m: &'a [T], len: usize, v: &'a [T], out: &'a mut [T]) -> ();
+    /// Cholesky `P + shift I = U'U` into `u` (see the module docs; `L = U'` is also stored,
+    /// in the lower triangle); `Err((pivot, value))` when a pivot is not above
+    /// `tolerance * max |P_ii|`.
+    fn cholesky<'a>(
+        p: &'a [T],
+        n: usize,
+        shift: T,
+        u: &'a mut [T],
+        tolerance: T,
+    ) -> Result<(), (usize, T)>;
+    /// `v <- U^-T v`; `v[..start]` must be zero (it stays zero, and is skipped).
+    fn forward_solve<'a>(u: &'a [T], n: usize, v: &'a mut [T], start: usize) -> ();
+    /// `v <- U^-1 v`.
+    fn backward_solve<'a>(u: &'a [T], n: usize, v: &'a mut [T]) -> ();
+    /// The equality phase's factorization: `B = U^-T A'` and its Householder QR, row by row
+    /// with the rows that depend on the ones before them (part outside their span below
+    /// `dependency` of their length) skipped. Writes `R` and the reflectors into `r` and
+    /// `tau`, marks each row of `a` in `accepted` (true: a column of `R`), and returns their
+    /// number. `scratch` (`n * n`), `norms` and `tails` (`n` each) are workspace.
+    fn equality_qr<'a>(
+        u: &'a [T],
+        n: usize,
+        a: &'a [T],
+        r: &'a mut [T],
+        tau: &'a mut [T],
+        accepted: &'a mut [bool],
+        dependency: T,
+        scratch: &'a mut [T],
+        norms: &'a mut [T],
+        tails: &'a mut [T],
+    ) -> usize;
+    /// `v <- Q' v` for the first `count` reflectors (`H_{count-1} ... H_0 v`).
+    fn apply_reflectors<'a>(r: &'a [T], n: usize, tau: &'a [T], count: usize, v: &'a mut [T]) -> ();
+    /// `v <- Q v` for the first `count` reflectors (`H_0 ... H_{count-1} v`).
+    fn apply_reflectors_back<'a>(
+        r: &'a [T],
+        n: usize,
+        tau: &'a [T],
+        count: usize,
+        v: &'a mut [T],
+    ) -> ();
+    /// Rotates `d[first..]` into `d[first]` (zeros after it) with Givens rotations, applying
+    /// each to the same pair of columns of the column-major `j` (stride `d.len()`).
+    fn rotate_into_first<'a>(d: &'a mut [T], j: &'a mut [T], first: usize) -> ();
+    /// Removes column `k` of the `q x q` upper-triangular `R` (stride `n`) and restores it
+    /// with rotations of adjacent rows, applying each to columns `k - offset` and
+    /// `k + 1 - offset` of `j` (stride `nr`).
+    fn drop_column<'a>(
+        r: &'a mut [T],
+        n: usize,
+        q: usize,
+        k: usize,
+        j: &'a mut [T],
+        nr: usize,
+        offset: usize,
+    ) -> ();
+    /// `v[..q] <- R^-1 v[..q]` for the leading `q x q` block of `R` (stride `n`).
+    fn back_substitute<'a>(r: &'a [T], n: usize, q: usize, v: &'a mut [T]) -> ();
+}
+
+/// The kernels' bodies, generic over the instruction set; each is `#[inline(always)]` so
+/// that it compiles with the target features of the dispatch function it lands in.
+#[allow(clippy::too_many_arguments)]
+pub(crate) mod imp {
+    use super::*;
+
+    type V<S, T> = <T as Lanes<S>>::V;
+
+    #[inline(always)]
+    fn load<S: Copy, T: Lanes<S>>(s: S, x: &[T], i: usize) -> V<S, T> {
+        T::vload(s, &x[i..])
+    }
+
+    /// `x . y` over `min(len)` entries, two vector accumulators.
+    #[inline(always)]
+    pub fn dot<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T], y: &[T]) -> T {
+        let n = x.len().min(y.len());
+        let (x, y) = (&x[..n], &y[..n]);
+        let w = T::WIDTH;
+        let (mut a0, mut a1) = (T::vzero(s), T::vzero(s));
+        let mut i = 0;
+        while i + 2 * w <= n {
+            a0 = T::vmul_add(s, load(s, x, i), load(s, y, i), a0);
+            a1 = T::vmul_add(s, load(s, x, i + w), load(s, y, i + w), a1);
+            i += 2 * w;
+        }
+        if i + w <= n {
+            a0 = T::vmul_add(s, load(s, x, i), load(s, y, i), a0);
+            i += w;
+        }
+        if i < n {
+            a1 = T::vmul_add(s, T::vload_part(s, &x[i..]), T::vload_part(s, &y[i..]), a1);
+        }
+        T::vsum(s, T::vadd(s, a0, a1))
+    }
+
+    /// `(a . x, b . x)` in one pass over `x`.
+    #[inline(always)]
+    fn dot2<S: Copy, T: Scalar + Lanes<S>>(s: S, a: &[T], b: &[T], x: &[T]) -> (T, T) {
+        let n = x.len().min(a.len()).min(b.len());
+        let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
+        let w = T::WIDTH;
+        let (mut s0, mut s1) = (T::vzero(s), T::vzero(s));
+        let mut i = 0;
+        while i + w <= n {
+            let xv = load(s, x, i);
+            s0 = T::vmul_add(s, load(s, a, i), xv, s0);
+            s1 = T::vmul_add(s, load(s, b, i), xv, s1);
+            i += w;
+        }
+        if i < n {
+            let xv = T::vload_part(s, &x[i..]);
+            s0 = T::vmul_add(s, T::vload_part(s, &a[i..]), xv, s0);
+            s1 = T::vmul_add(s, T::vload_part(s, &b[i..]), xv, s1);
+        }
+        (T::vsum(s, s0), T::vsum(s, s1))
+    }
+
+    /// `y += alpha x`.
+    #[inline(always)]
+    pub fn axpy<S: Copy, T: Scalar + Lanes<S>>(s: S, alpha: T, x: &[T], y: &mut [T]) {
+        let n = x.len().min(y.len());
+        let (x, y) = (&x[..n], &mut y[..n]);
+        let w = T::WIDTH;
+        let av = T::vsplat(s, alpha);
+        let mut i = 0;
+        while i + w <= n {
+            let v = T::vmul_add(s, av, load(s, x, i), load(s, y, i));
+            T::vstore(s, &mut y[i..], v);
+            i += w;
+        }
+        if i < n {
+            let v = T::vmul_add(s, av, T::vload_part(s, &x[i..]), T::vload_part(s, &y[i..]));
+            T::vstore_part(s, &mut y[i..], v);
+        }
+    }
+
+    /// `y -= a x + b z` in one pass over `y`.
+    #[inline(always)]
+    fn sub2<S: Copy, T: Scalar + Lanes<S>>(s: S, a: T, x: &[T], b: T, z: &[T], y: &mut [T]) {
+        let n = y.len().min(x.len()).min(z.len());
+        let (x, z, y) = (&x[..n], &z[..n], &mut y[..n]);
+        let w = T::WIDTH;
+        let (av, bv) = (T::vsplat(s, a), T::vsplat(s, b));
+        let mut i = 0;
+        while i + w <= n {
+            let v = T::vneg_mul_add(s, av, load(s, x, i), load(s, y, i));
+            let v = T::vneg_mul_add(s, bv, load(s, z, i), v);
+            T::vstore(s, &mut y[i..], v);
+            i += w;
+        }
+        if i < n {
+            let v = T::vneg_mul_add(s, av, T::vload_part(s, &x[i..]), T::vload_part(s, &y[i..]));
+            let v = T::vneg_mul_add(s, bv, T::vload_part(s, &z[i..]), v);
+            T::vstore_part(s, &mut y[i..], v);
+        }
+    }
+
+    #[inline(always)]
+    pub fn all_finite<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T]) -> bool {
+        // `v * 0` is NaN exactly for an infinity or a NaN; the sum of those is NaN.
+        let w = T::WIDTH;
+        let zero = T::vzero(s);
+        let mut acc = T::vzero(s);
+        let mut i = 0;
+        while i + w <= x.len() {
+            acc = T::vmul_add(s, load(s, x, i), zero, acc);
+            i += w;
+        }
+        if i < x.len() {
+            acc = T::vmul_add(s, T::vload_part(s, &x[i..]), zero, acc);
+        }
+        T::vsum(s, acc) == T::ZERO
+    }
+
+    #[inline(always)]
+    pub fn max_abs<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T]) -> T {
+        let w = T::WIDTH;
+        let mut acc = T::vzero(s);
+        let mut i = 0;
+        while i + w <= x.len() {
+            acc = T::vmax(s, acc, T::vabs(s, load(s, x, i)));
+            i += w;
+        }
+        if i < x.len() {
+            acc = T::vmax(s, acc, T::vabs(s, T::vload_part(s, &x[i..])));
+        }
+        T::vmax_lane(s, acc)
+    }
+
+    #[inline(always)]
+    pub fn norm2<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T]) -> T {
+        // Fast path: the plain sum of squares, unless it overflowed or may have lost digits
+        // to underflow; else scale by the largest entry.
+        let sum = dot(s, x, x);
+        if sum.is_finite() && (sum > T::MIN_POSITIVE / T::EPSILON || sum == T::ZERO) {
+            return sum.sqrt();
+        }
+        let big = max_abs(s, x);
+        if big == T::ZERO || !big.is_finite() {
+            // An infinity (or NaN) entry: the norm is that; max_abs may drop a NaN.
+            return if x.iter().any(|v| v.is_nan()) {
+                T::from_f64(f64::NAN)
+            } else {
+                big
+            };
+        }
+        let inv = T::ONE / big;
+        let mut acc = T::ZERO;
+        for &v in x {
+            let t = v * inv;
+            acc += t * t;
+        }
+        big * acc.sqrt()
+    }
+
+    #[inline(always)]
+    pub fn row_norms<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        out: &mut [T],
+    ) {
+        for i in 0..rows {
+            out[i] = norm2(s, &m[i * n..i * n + n]);
+        }
+    }
+
+    #[inline(always)]
+    pub fn gemv<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        x: &[T],
+        out: &mut [T],
+    ) {
+        let x = &x[..n];
+        let mut i = 0;
+        while i + 2 <= rows {
+            let (a, b) = dot2(s, &m[i * n..i * n + n], &m[(i + 1) * n..(i + 2) * n], x);
+            out[i] = a;
+            out[i + 1] = b;
+            i += 2;
+        }
+        if i < rows {
+            out[i] = dot(s, &m[i * n..i * n + n], x);
+        }
+    }
+
+    #[inline(always)]
+    pub fn gemv_abs<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        x: &[T],
+        out: &mut [T],
+        out_abs: &mut [T],
+    ) {
+        let x = &x[..n];
+        let w = T::WIDTH;
+        for i in 0..rows {
+            let row = &m[i * n..i * n + n];
+            let (mut sum, mut abs) = (T::vzero(s), T::vzero(s));
+            let mut j = 0;
+            while j + w <= n {
+                let t = T::vmul(s, load(s, row, j), load(s, x, j));
+                sum = T::vadd(s, sum, t);
+                abs = T::vadd(s, abs, T::vabs(s, t));
+                j += w;
+            }
+            if j < n {
+                let t = T::vmul(s, T::vload_part(s, &row[j..]), T::vload_part(s, &x[j..]));
+                sum = T::vadd(s, sum, t);
+                abs = T::vadd(s, abs, T::vabs(s, t));
+            }
+            out[i] = T::vsum(s, sum);
+            out_abs[i] = T::vsum(s, abs);
+        }
+    }
+
+    #[inline(always)]
+    pub fn gemv_t_abs<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        n: usize,
+        y: &[T],
+        out: &mut [T],
+        out_abs: &mut [T],
+    ) {
+        let (out, out_abs) = (&mut out[..n], &mut out_abs[..n]);
+        let w = T::WIDTH;
+        for (k, &yk) in y.iter().enumerate() {
+            if yk == T::ZERO {
+                continue;
+            }
+            let row = &m[k * n..k * n + n];
+            let yv = T::vsplat(s, yk);
+            let mut j = 0;
+            while j + w <= n {
+                let t = T::vmul(s, yv, load(s, row, j));
+                let o = T::vadd(s, load(s, out, j), t);
+                T::vstore(s, &mut out[j..], o);
+                let a = T::vadd(s, load(s, out_abs, j), T::vabs(s, t));
+                T::vstore(s, &mut out_abs[j..], a);
+                j += w;
+            }
+            if j < n {
+                let t = T::vmul(s, yv, T::vload_part(s, &row[j..]));
+                let o = T::vadd(s, T::vload_part(s, &out[j..]), t);
+                T::vstore_part(s, &mut out[j..], o);
+                let a = T::vadd(s, T::vload_part(s, &out_abs[j..]), T::vabs(s, t));
+                T::vstore_part(s, &mut out_abs[j..], a);
+            }
+        }
+    }
+
+    #[inline(always)]
+    pub fn combine_columns<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        len: usize,
+        v: &[T],
+        out: &mut [T],
+    ) {
+        let out = &mut out[..len];
+        out.fill(T::ZERO);
+        let mut c = 0;
+        while c + 2 <= v.len() {
+            let (a, b) = (v[c], v[c + 1]);
+            let (ca, cb) = (&m[c * len..c * len + len], &m[(c + 1) * len..(c + 2) * len]);
+            // out -= (-a) ca + (-b) cb
+            sub2(s, -a, ca, -b, cb, out);
+            c += 2;
+        }
+        if c < v.len() {
+            axpy(s, v[c], &m[c * len..c * len + len], out);
+        }
+    }
+
+    /// Most vectors a register-blocked loop keeps in registers.
+    const BLOCK: usize = 8;
+
+    /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
+    /// length `n`, and its length: the blocks register-blocked loops run over.
+    #[inline(always)]
+    fn block<S: Copy, T: Lanes<S>>(from: usize, n: usize) -> (usize, usize) {
+        let w = T::WIDTH;
+        let len = (n - from).min(BLOCK * w);
+        (len.div_ceil(w), len)
+    }
+
+    /// Calls `$f::<S, T, NV>(args)` with the block's number of vectors as a constant.
+    macro_rules! by_width {
+        ($nv:expr, $f:ident::<$S:ident, $T:ident>($($arg:expr),* $(,)?)) => {
+            match $nv {
+                1 => $f::<$S, $T, 1>($($arg),*),
+                2 => $f::<$S, $T, 2>($($arg),*),
+                3 => $f::<$S, $T, 3>($($arg),*),
+                4 => $f::<$S, $T, 4>($($arg),*),
+                5 => $f::<$S, $T, 5>($($arg),*),
+                6 => $f::<$S, $T, 6>($($arg),*),
+                7 => $f::<$S, $T, 7>($($arg),*),
+                _ => $f::<$S, $T, 8>($($arg),*),
+            }
+        };
+    }
+
+    /// `acc[0..NV] <- the NV vectors of x` (the last one masked by `m`, which covers
+    /// `x.len() - (NV - 1) WIDTH` lanes). The full vectors come from `chunks_exact`, so the
+    /// loads carry no bounds checks.
+    #[inline(always)]
+    fn load_block<S: Copy, T: Lanes<S>, const NV: usize>(s: S, x: &[T], m: T::M) -> [V<S, T>; NV] {
+        let w = T::WIDTH;
+        let mut acc = [T::vzero(s); NV];
+        let (full, tail) = x.split_at((NV - 1) * w);
+        for (a, chunk) in acc.iter_mut().zip(full.chunks_exact(w)) {
+            *a = T::vload(s, chunk);
+        }
+        acc[NV - 1] = T::vload_mask(s, tail, m);
+        acc
+    }
+
+    #[inline(always)]
+    fn store_block<S: Copy, T: Lanes<S>, const NV: usize>(
+        s: S,
+        x: &mut [T],
+        m: T::M,
+        acc: &[V<S, T>; NV],
+    ) {
+        let w = T::WIDTH;
+        let (full, tail) = x.split_at_mut((NV - 1) * w);
+        for (a, chunk) in acc.iter().zip(full.chunks_exact_mut(w)) {
+            T::vstore(s, chunk, *a);
+        }
+        T::vstore_mask(s, tail, m, acc[NV - 1]);
+    }
+
+    /// `acc -= f x` over a block.
+    #[inline(always)]
+    fn sub_block<S: Copy, T: Lanes<S>, const NV: usize>(
+        s: S,
+        acc: &mut [V<S, T>; NV],
+        f: T,
+        x: &[T],
+        m: T::M,
+    ) {
+        let w = T::WIDTH;
+        let fv = T::vsplat(s, f);
+        let (full, tail) = x.split_at((NV - 1) * w);
+        for (a, chunk) in acc.iter_mut().zip(full.chunks_exact(w)) {
+            *a = T::vneg_mul_add(s, fv, T::vload(s, chunk), *a);
+        }
+        acc[NV - 1] = T::vneg_mul_add(s, fv, T::vload_mask(s, tail, m), acc[NV - 1]);
+    }
+
+    /// `acc -= sum_k f[k] x_k[block]` over the rows `x_k = rows[k * stride..]`, for `k` from
+    /// the first nonzero `f[k]` on (the rows before it are outside the envelope of a
+    /// block-diagonal `P`). For up to four vectors, two sets of accumulators take the rows
+    /// in turn, so that consecutive rows' FMAs do not wait on each other.
+    #[inline(always)]
+    fn sub_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        acc: &mut [V<S, T>; NV],
+        f: &[T],
+        rows: &[T],
+        stride: usize,
+        j0: usize,
+        len: usize,
+        mask: T::M,
+    ) {
+        let start = f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
+        let row = |k: usize| &rows[k * stride + j0..k * stride + j0 + len];
+        if NV <= 4 {
+            let mut other = [T::vzero(s); NV];
+            let mut k = start;
+            while k + 2 <= f.len() {
+                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
+                sub_block::<S, T, NV>(s, &mut other, f[k + 1], row(k + 1), mask);
+                k += 2;
+            }
+            if k < f.len() {
+                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
+            }
+            for (a, o) in acc.iter_mut().zip(other) {
+                *a = T::vadd(s, *a, o);
+            }
+        } else {
+            for k in start..f.len() {
+                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
+            }
+        }
+    }
+
+    /// One block of row `i` of the Cholesky factor: `U[i][j0..j0+len] = P[i][..] -
+    /// sum_k L[i][k] U[k][..]`, accumulated in registers over all `k < i` with
+    /// `L[i][k] != 0` (a block-diagonal `P` skips the other blocks' rows).
+    #[inline(always)]
+    fn cholesky_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        u: &mut [T],
+        n: usize,
+        i: usize,
+        j0: usize,
+        len: usize,
+    ) {
+        let w = T::WIDTH;
+        let m = T::vmask(s, len - (NV - 1) * w);
+        let (above, rest) = u.split_at_mut(i * n);
+        let row = &mut rest[..n];
+        let mut acc = load_block::<S, T, NV>(s, &row[j0..j0 + len], m);
+        sub_rows::<S, T, NV>(s, &mut acc, &row[..i], above, n, j0, len, m);
+        store_block::<S, T, NV>(s, &mut row[j0..j0 + len], m, &acc);
+    }
+
+    #[inline(always)]
+    pub fn cholesky<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        p: &[T],
+        n: usize,
+        shift: T,
+        u: &mut [T],
+        tolerance: T,
+    ) -> Result<(), (usize, T)> {
+        let p = &p[..n * n];
+        let u = &mut u[..n * n];
+        let mut max_diag = T::ZERO;
+        for i in 0..n {
+            max_diag = max_diag.max(p[i * n + i].abs());
+        }
+        let tol = tolerance * max_diag;
+        u.copy_from_slice(p);
+        // Row by row (left-looking, "up-looking"): row i of U is P's row i minus the
+        // contributions of the rows above it, accumulated in registers a block at a time,
+        // then scaled by its pivot; its transpose goes into column i of L.
+        for i in 0..n {
+            let mut j0 = i;
+            while j0 < n {
+                let (nv, len) = block::<S, T>(j0, n);
+                by_width!(nv, cholesky_block::<S, T>(s, u, n, i, j0, len));
+                j0 += len;
+            }
+            let pivot = u[i * n + i] + shift;
+            // `!(pivot > tol)` also catches NaN.
+            if !(pivot > tol) || max_diag == T::ZERO {
+                return Err((i, pivot));
+            }
+            let inv = T::ONE / pivot.sqrt();
+            let (head, below) = u.split_at_mut((i + 1) * n);
+            let row = &mut head[i * n + i..];
+            row[0] = inv;
+            for (v, lower) in row[1..].iter_mut().zip(below.chunks_exact_mut(n)) {
+                *v *= inv;
+                lower[i] = *v;
+            }
+        }
+        Ok(())
+    }
+
+    /// `[rows[r] . x for r]`, `R` independent sums sharing the loads of `x`.
+    #[inline(always)]
+    fn dots<S: Copy, T: Scalar + Lanes<S>, const R: usize>(
+        s: S,
+        rows: [&[T]; R],
+        x: &[T],
+    ) -> [T; R] {
+        let n = x.len();
+        let w = T::WIDTH;
+        let mut acc = [T::vzero(s); R];
+        let mut i = 0;
+        while i + w <= n {
+            let xv = T::vload(s, &x[i..]);
+            for r in 0..R {
+                acc[r] = T::vmul_add(s, T::vload(s, &rows[r][i..]), xv, acc[r]);
+            }
+            i += w;
+        }
+        if i < n {
+            let m = T::vmask(s, n - i);
+            let xv = T::vload_mask(s, &x[i..], m);
+            for r in 0..R {
+                acc[r] = T::vmul_add(s, T::vload_mask(s, &rows[r][i..], m), xv, acc[r]);
+            }
+        }
+        let mut out = [T::ZERO; R];
+        for r in 0..R {
+            out[r] = T::vsum(s, acc[r]);
+        }
+        out
+    }
+
+    /// The partial dots of the `b <= 4` rows `first..first + b` of the row-major `m` (stride
+    /// `n`), columns `from..to`, with `x[from..to]`.
+    #[inline(always)]
+    fn block_dots<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &[T],
+        n: usize,
+        first: usize,
+        b: usize,
+        from: usize,
+        to: usize,
+        x: &[T],
+    ) -> [T; 4] {
+        let row = |r: usize| &m[(first + r) * n + from..(first + r) * n + to];
+        let x = &x[from..to];
+        let mut out = [T::ZERO; 4];
+        match b {
+            1 => out[..1].copy_from_slice(&dots(s, [row(0)], x)),
+            2 => out[..2].copy_from_slice(&dots(s, [row(0), row(1)], x)),
+            3 => out[..3].copy_from_slice(&dots(s, [row(0), row(1), row(2)], x)),
+            _ => out = dots(s, [row(0), row(1), row(2), row(3)], x),
+        }
+        out
+    }
+
+    #[inline(always)]
+    pub fn forward_solve<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        v: &mut [T],
+        start: usize,
+    ) {
+        // With L = U' (lower triangle of u), by blocks of four rows: their dots with the
+        // solved part in one pass, then the 4 x 4 triangle.
+        let v = &mut v[..n];
+        let mut i0 = start;
+        while i0 < n {
+            let b = (n - i0).min(4);
+            let part = block_dots(s, u, n, i0, b, start, i0, v);
+            for r in 0..b {
+                let i = i0 + r;
+                let mut t = v[i] - part[r];
+                for k in i0..i {
+                    t -= u[i * n + k] * v[k];
+                }
+                v[i] = t * u[i * n + i];
+            }
+            i0 += b;
+        }
+    }
+
+    #[inline(always)]
+    pub fn backward_solve<S: Copy, T: Scalar + Lanes<S>>(s: S, u: &[T], n: usize, v: &mut [T]) {
+        // By blocks of four rows from the bottom: their dots with the solved tail in one
+        // pass, then the 4 x 4 triangle.
+        let v = &mut v[..n];
+        let mut end = n;
+        while end > 0 {
+            let b = end.min(4);
+            let i0 = end - b;
+            let part = block_dots(s, u, n, i0, b, end, n, v);
+            for r in (0..b).rev() {
+                let i = i0 + r;
+                let mut t = v[i] - part[r];
+                for k in i + 1..end {
+                    t -= u[i * n + k] * v[k];
+                }
+                v[i] = t * u[i * n + i];
+            }
+            end = i0;
+        }
+    }
+
+    /// One block of row `i` of `B = L^-1 B` for the row-major `b` (stride `m`): the
+    /// right-hand sides side by side, accumulated in registers over `k < i`.
+    #[inline(always)]
+    fn trsm_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        u: &[T],
+        n: usize,
+        b: &mut [T],
+        m: usize,
+        i: usize,
+        j0: usize,
+        len: usize,
+    ) {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, len - (NV - 1) * w);
+        let (above, rest) = b.split_at_mut(i * m);
+        let row = &mut rest[j0..j0 + len];
+        let mut acc = load_block::<S, T, NV>(s, row, mask);
+        sub_rows::<S, T, NV>(s, &mut acc, &u[i * n..i * n + i], above, m, j0, len, mask);
+        let inv = T::vsplat(s, u[i * n + i]);
+        for a in acc.iter_mut() {
+            *a = T::vmul(s, *a, inv);
+        }
+        store_block::<S, T, NV>(s, row, mask, &acc);
+    }
+
+    /// `out[0..NV] = sum_i v[i] B[first + i][block]` for the row-major `b` (stride `m`):
+    /// accumulated in registers, two sets in turn so that consecutive rows do not wait on
+    /// each other's adds.
+    #[inline(always)]
+    fn weighted_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        b: &[T],
+        m: usize,
+        first: usize,
+        v: &[T],
+        j0: usize,
+        len: usize,
+        mask: T::M,
+    ) -> [V<S, T>; NV] {
+        let mut even = [T::vzero(s); NV];
+        let mut odd = [T::vzero(s); NV];
+        let mut pairs = v.chunks_exact(2);
+        let mut i = first;
+        for pair in &mut pairs {
+            sub_block::<S, T, NV>(
+                s,
+                &mut even,
+                -pair[0],
+                &b[i * m + j0..i * m + j0 + len],
+                mask,
+            );
+            let i1 = i + 1;
+            sub_block::<S, T, NV>(
+                s,
+                &mut odd,
+                -pair[1],
+                &b[i1 * m + j0..i1 * m + j0 + len],
+                mask,
+            );
+            i += 2;
+        }
+        if let [last] = pairs.remainder() {
+            sub_block::<S, T, NV>(s, &mut even, -*last, &b[i * m + j0..i * m + j0 + len], mask);
+        }
+        for (e, o) in even.iter_mut().zip(odd) {
+            *e = T::vadd(s, *e, o);
+        }
+        even
+    }
+
+    /// Applies the reflector `H = I - tau v v'` (rows `first..first + v.len()`) to the columns
+    /// `j0..j0 + len` of the row-major `b`: `w = v' B`, then `B -= tau v w'`; and writes the
+    /// columns' sums of squares over rows `first + 1..` (after the update) into `tails`, the
+    /// next step's dependency test.
+    #[inline(always)]
+    fn reflect_columns<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        b: &mut [T],
+        m: usize,
+        first: usize,
+        v: &[T],
+        tau: T,
+        j0: usize,
+        len: usize,
+        tails: &mut [T],
+    ) {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, len - (NV - 1) * w);
+        let mut wt = weighted_rows::<S, T, NV>(s, b, m, first, v, j0, len, mask);
+        let tv = T::vsplat(s, tau);
+        for a in wt.iter_mut() {
+            *a = T::vmul(s, *a, tv);
+        }
+        let mut squares = [T::vzero(s); NV];
+        let rows = b[first * m..(first + v.len()) * m].chunks_exact_mut(m);
+        for (k, (row, &vk)) in rows.zip(v).enumerate() {
+            let row = &mut row[j0..j0 + len];
+            let mut acc = load_block::<S, T, NV>(s, row, mask);
+            let f = T::vsplat(s, vk);
+            for (a, x) in acc.iter_mut().zip(wt) {
+                *a = T::vneg_mul_add(s, f, x, *a);
+            }
+            store_block::<S, T, NV>(s, row, mask, &acc);
+            if k > 0 {
+                for (q, a) in squares.iter_mut().zip(acc) {
+                    *q = T::vmul_add(s, a, a, *q);
+                }
+            }
+        }
+        store_block::<S, T, NV>(s, &mut tails[j0..j0 + len], mask, &squares);
+    }
+
+    /// `out[c] = sum_i B[i][c]^2` over rows `from..to` of the row-major `b` (stride `m`), all
+    /// columns at once.
+    #[inline(always)]
+    fn column_squares<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        b: &[T],
+        m: usize,
+        from: usize,
+        to: usize,
+        out: &mut [T],
+    ) {
+        let mut j0 = 0;
+        while j0 < m {
+            let (nv, len) = block::<S, T>(j0, m);
+            by_width!(
+                nv,
+                column_squares_block::<S, T>(s, b, m, from, to, j0, len, out)
+            );
+            j0 += len;
+        }
+    }
+
+    #[inline(always)]
+    fn column_squares_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        b: &[T],
+        m: usize,
+        from: usize,
+        to: usize,
+        j0: usize,
+        len: usize,
+        out: &mut [T],
+    ) {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, len - (NV - 1) * w);
+        let mut squares = [T::vzero(s); NV];
+        for row in b[from * m..to * m].chunks_exact(m) {
+            let x = load_block::<S, T, NV>(s, &row[j0..j0 + len], mask);
+            for (q, a) in squares.iter_mut().zip(x) {
+                *q = T::vmul_add(s, a, a, *q);
+            }
+        }
+        store_block::<S, T, NV>(s, &mut out[j0..j0 + len], mask, &squares);
+    }
+
+    /// `out[i] = B[i][c]`: one column of the row-major `b`, one entry at a time (a vector
+    /// gather is slower for so short a column).
+    #[inline(always)]
+    fn gather_column<T: Scalar>(b: &[T], m: usize, c: usize, out: &mut [T]) {
+        let mut at = c;
+        for v in out.iter_mut() {
+            *v = b[at];
+            at += m;
+        }
+    }
+
+    /// The square root of a sum of squares when it is a normal number; else the column's
+    /// norm recomputed with scaling (entries near the ends of the exponent range).
+    #[inline(always)]
+    fn checked_root<T: Scalar>(
+        squares: T,
+        b: &[T],
+        m: usize,
+        c: usize,
+        from: usize,
+        to: usize,
+    ) -> T {
+        if squares.is_finite() && (squares > T::MIN_POSITIVE / T::EPSILON || squares == T::ZERO) {
+            squares.sqrt()
+        } else {
+            column_norm(b, m, c, from, to)
+        }
+    }
+
+    /// [`reflect_columns`] over all columns `from..m`, a block at a time.
+    #[inline(always)]
+    fn reflect_all_columns<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        b: &mut [T],
+        m: usize,
+        first: usize,
+        v: &[T],
+        tau: T,
+        from: usize,
+        tails: &mut [T],
+    ) {
+        let mut j0 = from;
+        while j0 < m {
+            let (nv, len) = block::<S, T>(j0, m);
+            by_width!(
+                nv,
+                reflect_columns::<S, T>(s, b, m, first, v, tau, j0, len, tails)
+            );
+            j0 += len;
+        }
+    }
+
+    /// The 2-norm of rows `from..to` of column `c` of the row-major `b` (stride `m`), scaled
+    /// so that it neither overflows nor underflows.
+    #[inline(always)]
+    fn column_norm<T: Scalar>(b: &[T], m: usize, c: usize, from: usize, to: usize) -> T {
+        let column = || b[from * m..to * m].chunks_exact(m).map(|row| row[c]);
+        let big = column().fold(T::ZERO, |big, v| big.max(v.abs()));
+        if big == T::ZERO || !big.is_finite() {
+            return big;
+        }
+        let inv = T::ONE / big;
+        let scaled = column().fold(T::ZERO, |acc, v| acc + (v * inv) * (v * inv));
+        big * scaled.sqrt()
+    }
+
+    #[inline(always)]
+    pub fn equality_qr<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        a: &[T],
+        r: &mut [T],
+        tau: &mut [T],
+        accepted: &mut [bool],
+        dependency: T,
+        scratch: &mut [T],
+        norms: &mut [T],
+        tails: &mut [T],
+    ) -> usize {
+        let me = accepted.len();
+        accepted.fill(false);
+        let mut q = 0;
+        let mut next = 0;
+        // Batches of rows that fit in the free columns of R (one batch unless me > n and
+        // rows were skipped). Each batch is B = U^-T A_batch' (n x m), kept row-major: the
+        // batch's right-hand sides side by side, so that the triangular solve and the
+        // reflectors work on rows of B in registers, with no sums across lanes.
+        while next < me && q < n {
+            let m = (me - next).min(n - q);
+            let b = &mut scratch[..n * m];
+            for (c, row) in a[next * n..(next + m) * n].chunks_exact(n).enumerate() {
+                for (brow, &v) in b.chunks_exact_mut(m).zip(row) {
+                    brow[c] = v;
+                }
+            }
+            for i in 0..n {
+                let mut j0 = 0;
+                while j0 < m {
+                    let (nv, len) = block::<S, T>(j0, m);
+                    by_width!(nv, trsm_block::<S, T>(s, u, n, b, m, i, j0, len));
+                    j0 += len;
+                }
+            }
+            // The columns' lengths, for the dependency test; `tails` holds the sums of
+            // squares of the rows below the next pivot (kept up to date by the reflectors).
+            let tails = &mut tails[..m];
+            column_squares(s, b, m, 0, n, tails);
+            let lengths = &mut norms[..m];
+            for c in 0..m {
+                lengths[c] = checked_root(tails[c], b, m, c, 0, n);
+            }
+            // The reflectors of earlier batches (vector (1, r[k+1..n]) of column k).
+            if q > 0 {
+                for k in 0..q {
+                    let col = &mut r[k * n..k * n + n];
+                    let head = col[k];
+                    col[k] = T::ONE;
+                    reflect_all_columns(s, b, m, k, &col[k..n], tau[k], 0, tails);
+                    col[k] = head;
+                }
+                column_squares(s, b, m, q, n, tails);
+            }
+            // Right-looking Householder QR of the batch, skipping dependent columns; a column
+            // that is kept becomes column q of R (R[0..q][q] above, beta at q, the reflector's
+            // vector below), and its reflector goes onto the batch's later columns.
+            for c in 0..m {
+                if q >= n {
+                    break;
+                }
+                let tail = checked_root(tails[c], b, m, c, q, n);
+                if !(tail > dependency * lengths[c]) {
+                    continue;
+                }
+                let col = &mut r[q * n..q * n + n];
+                gather_column(b, m, c, col);
+                tau[q] = make_reflector(&mut col[q..], tail);
+                if c + 1 < m {
+                    let beta = col[q];
+                    col[q] = T::ONE;
+                    reflect_all_columns(s, b, m, q, &col[q..n], tau[q], c + 1, tails);
+                    col[q] = beta;
+                }
+                accepted[next + c] = true;
+                q += 1;
+            }
+            next += m;
+        }
+        q
+    }
+
+    /// Householder reflector `H = I - tau w w'` (with `w[0] = 1`) mapping `x` to
+    /// `(beta, 0, ..., 0)`, `|beta| = norm = |x|`: `x[0]` becomes `beta`, `x[1..]` becomes
+    /// `w[1..]`. Returns `tau`. The sign of `beta` is opposite to `x[0]` (no cancellation).
+    #[inline(always)]
+    pub fn make_reflector<T: Scalar>(x: &mut [T], norm: T) -> T {
+        let alpha = x[0];
+        let beta = if alpha >= T::ZERO { -norm } else { norm };
+        let tau = (beta - alpha) / beta;
+        let scale = T::ONE / (alpha - beta);
+        for v in &mut x[1..] {
+            *v *= scale;
+        }
+        x[0] = beta;
+        tau
+    }
+
+    /// Applies reflector `k` (the column `col` of `r`, whose entries below the diagonal are
+    /// the vector) to `y[k..n]`.
+    #[inline(always)]
+    fn reflect<S: Copy, T: Scalar + Lanes<S>>(s: S, col: &[T], tau: T, k: usize, y: &mut [T]) {
+        let n = col.len();
+        let w = &col[k + 1..n];
+        let (head, tail) = y[k..n].split_at_mut(1);
+        let t = tau * (head[0] + dot(s, w, tail));
+        head[0] -= t;
+        axpy(s, -t, w, tail);
+    }
+
+    #[inline(always)]
+    pub fn apply_reflectors<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &[T],
+        n: usize,
+        tau: &[T],
+        count: usize,
+        v: &mut [T],
+    ) {
+        for k in 0..count {
+            reflect(s, &r[k * n..k * n + n], tau[k], k, v);
+        }
+    }
+
+    #[inline(always)]
+    pub fn apply_reflectors_back<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &[T],
+        n: usize,
+        tau: &[T],
+        count: usize,
+        v: &mut [T],
+    ) {
+        for k in (0..count).rev() {
+            reflect(s, &r[k * n..k * n + n], tau[k], k, v);
+        }
+    }
+
+    /// The rotation `[c s; -s c]` mapping `(a, b)` to `(h, 0)`, `h = hypot(a, b) >= 0`.
+    #[inline(always)]
+    pub fn givens<T: Scalar>(a: T, b: T) -> (T, T, T) {
+        let h = hypot(a, b);
+        (a / h, b / h, h)
+    }
+
+    /// `sqrt(a^2 + b^2)` without overflow or harmful underflow: the larger magnitude is
+    /// factored out, so only a ratio <= 1 is squared.
+    #[inline(always)]
+    pub fn hypot<T: Scalar>(a: T, b: T) -> T {
+        let (a, b) = (a.abs(), b.abs());
+        let (big, small) = if a >= b { (a, b) } else { (b, a) };
+        if big == T::ZERO {
+            return T::ZERO;
+        }
+        let ratio = small / big;
+        big * (T::ONE + ratio * ratio).sqrt()
+    }
+
+    /// Columns `i < k` of a column-major matrix with `len` rows:
+    /// `(col_i, col_k) <- (c col_i + s col_k, c col_k - s col_i)`.
+    #[inline(always)]
+    fn rotate_columns<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        m: &mut [T],
+        len: usize,
+        i: usize,
+        k: usize,
+        c: T,
+        sn: T,
+    ) {
+        let (left, right) = m.split_at_mut(k * len);
+        let ci = &mut left[i * len..i * len + len];
+        let ck = &mut right[..len];
+        let w = T::WIDTH;
+        let (cv, sv) = (T::vsplat(s, c), T::vsplat(s, sn));
+        let mut j = 0;
+        while j + w <= len {
+            let (x, y) = (load(s, ci, j), load(s, ck, j));
+            T::vstore(s, &mut ci[j..], T::vmul_add(s, cv, x, T::vmul(s, sv, y)));
+            T::vstore(
+                s,
+                &mut ck[j..],
+                T::vneg_mul_add(s, sv, x, T::vmul(s, cv, y)),
+            );
+            j += w;
+        }
+        if j < len {
+            let (x, y) = (T::vload_part(s, &ci[j..]), T::vload_part(s, &ck[j..]));
+            T::vstore_part(s, &mut ci[j..], T::vmul_add(s, cv, x, T::vmul(s, sv, y)));
+            T::vstore_part(
+                s,
+                &mut ck[j..],
+                T::vneg_mul_add(s, sv, x, T::vmul(s, cv, y)),
+            );
+        }
+    }
+
+    #[inline(always)]
+    pub fn rotate_into_first<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        d: &mut [T],
+        j: &mut [T],
+        first: usize,
+    ) {
+        let len = d.len();
+        for i in (first + 1..len).rev() {
+            let b = d[i];
+            if b == T::ZERO {
+                continue;
+            }
+            let (c, sn, h) = givens(d[i - 1], b);
+            d[i - 1] = h;
+            d[i] = T::ZERO;
+            rotate_columns(s, j, len, i - 1, i, c, sn);
+        }
+    }
+
+    #[inline(always)]
+    pub fn drop_column<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &mut [T],
+        n: usize,
+        q: usize,
+        k: usize,
+        j: &mut [T],
+        nr: usize,
+        offset: usize,
+    ) {
+        // Shift columns k+1..q one to the left; column c (new index) then has a
+        // subdiagonal entry at row c+1.
+        for c in k..q - 1 {
+            let (dst, src) = r.split_at_mut((c + 1) * n);
+            dst[c * n..c * n + c + 2].copy_from_slice(&src[..c + 2]);
+        }
+        for c in k..q - 1 {
+            let a = r[c * n + c];
+            let b = r[c * n + c + 1];
+            if b == T::ZERO {
+                continue;
+            }
+            let (cs, sn, h) = givens(a, b);
+            r[c * n + c] = h;
+            r[c * n + c + 1] = T::ZERO;
+            // Rows c and c+1 of the remaining columns c+1..q-1.
+            for col in c + 1..q - 1 {
+                let x = r[col * n + c];
+                let y = r[col * n + c + 1];
+                r[col * n + c] = cs * x + sn * y;
+                r[col * n + c + 1] = cs * y - sn * x;
+            }
+            rotate_columns(s, j, nr, c - offset, c + 1 - offset, cs, sn);
+        }
+    }
+
+    #[inline(always)]
+    pub fn back_substitute<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &[T],
+        n: usize,
+        q: usize,
+        v: &mut [T],
+    ) {
+        for k in (0..q).rev() {
+            let vk = v[k] / r[k * n + k];
+            v[k] = vk;
+            if vk != T::ZERO {
+                axpy(s, -vk, &r[k * n..k * n + k], &mut v[..k]);
+            }
+        }
+    }
+}
+
+/// Kernel loops for profilers (`cargo test --release -p qp-dual --lib kernel_loop --
+/// --ignored`, under callgrind): each runs one kernel many times on an MO-sized problem
+/// (26 variables, 18 equalities). Not run by default; they assert nothing of speed.
+#[cfg(test)]
+#[allow(non_snake_case)]
+mod profile {
+    extern crate std;
+    use super::*;
+    use crate::simd::SimdLevel;
+    use std::vec;
+    use std::vec::Vec;
+
+    const REPS: usize = 10_000;
+
+    /// Sizes from `QP_N` and `QP_ME` (default 26 and 18, the MO-QP's).
+    fn sizes() -> (usize, usize) {
+        let get = |k: &str, d: usize| {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(d)
+        };
+        (get("QP_N", 26), get("QP_ME", 18))
+    }
+
+    fn data() -> (Vec<f64>, Vec<f64>) {
+        let (N, ME) = sizes();
+        let mut seed = 1u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let m: Vec<f64> = (0..N * N).map(|_| rnd()).collect();
+        let mut p = vec![0.0; N * N];
+        for i in 0..N {
+            for j in 0..N {
+                p[i * N + j] = (0..N).map(|k| m[i * N + k] * m[j * N + k]).sum::<f64>();
+            }
+            p[i * N + i] += 1.0;
+        }
+        let a: Vec<f64> = (0..ME * N).map(|_| rnd()).collect();
+        (p, a)
+    }
+
+    /// Prints the median time per call of `f` over batches (ad-hoc measurement only).
+    fn report(name: &str, mut f: impl FnMut()) {
+        let mut times: Vec<f64> = (0..21)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                for _ in 0..REPS / 20 {
+                    f();
+                }
+                start.elapsed().as_nanos() as f64 / (REPS / 20) as f64
+            })
+            .collect();
+        times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        std::println!(
+            "{name}: {:.0} ns per call (median of 21 batches)",
+            times[10]
+        );
+    }
+
+    fn env_level() -> Kernels {
+        let level = match std::env::var("QP_SIMD").as_deref() {
+            Ok("portable") => SimdLevel::Portable,
+            Ok("avx2") => SimdLevel::Avx2,
+            _ => SimdLevel::Auto,
+        };
+        Kernels::new(level)
+    }
+
+    #[test]
+    #[ignore]
+    fn kernel_loop_cholesky() {
+        let (N, _) = sizes();
+        let (p, _) = data();
+        let k = env_level();
+        let mut u = vec![0.0; N * N];
+        report("cholesky", || {
+            k.cholesky(std::hint::black_box(&p), N, 0.0, &mut u, 1e-12)
+                .unwrap();
+        });
+    }
+
+    #[test]
+    #[ignore]
+    fn kernel_loop_equality_qr() {
+        let (N, ME) = sizes();
+        let (p, a) = data();
+        let k = env_level();
+        let mut u = vec![0.0; N * N];
+        k.cholesky(&p, N, 0.0, &mut u, 1e-12).unwrap();
+        let (mut r, mut scratch) = (vec![0.0; N * N], vec![0.0; N * N]);
+        let (mut tau, mut norms, mut acc) = (vec![0.0; N], vec![0.0; N], vec![false; ME]);
+        let mut tails = vec![0.0; N];
+        report("equality_qr", || {
+            let q = k.equality_qr(
+                &u,
+                N,
+                std::hint::black_box(&a),
+                &mut r,
+                &mut tau,
+                &mut acc,
+                1e-10,
+                &mut scratch,
+                &mut norms,
+                &mut tails,
+            );
+            assert_eq!(q, ME);
+        });
+    }
+
+    #[test]
+    #[ignore]
+    fn kernel_loop_solves() {
+        let (N, _) = sizes();
+        let (p, a) = data();
+        let k = env_level();
+        let mut u = vec![0.0; N * N];
+        k.cholesky(&p, N, 0.0, &mut u, 1e-12).unwrap();
+        let mut v = vec![0.0; N];
+        report("forward + backward solve", || {
+            v.copy_from_slice(&a[..N]);
+            k.forward_solve(&u, N, std::hint::black_box(&mut v), 0);
+            k.backward_solve(&u, N, std::hint::black_box(&mut v));
+        });
+    }
+}
