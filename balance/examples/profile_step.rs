@@ -4,59 +4,59 @@
 //! ```text
 //! cargo build --release -p balance --example profile_step
 //! valgrind --tool=callgrind target/release/examples/profile_step row4 1000
+//! target/release/examples/profile_step mo1 1000 paper balance/models/talos/talos.toml
 //! ```
 //!
-//! Parts: `row1`, `row4`, `row5` (the whole control step of that row: dynamics, references,
-//! FO, MO), `fo-qp`, `mo-qp`, `nonseq`, `fo-pinv`, `mo-pinv` (`mo-pinv-dense`: without the
-//! chain layout) (one controller's formulate +
-//! solve), `dynamics` (compute_all + Inputs::fill + references).
+//! Parts: `row1` .. `row5` (the whole control step of that row: dynamics, stabilizer, FO,
+//! MO), `fo1` .. `fo5` (that row's FO), `mo1` .. `mo4` (its MO), `dynamics` (the update:
+//! compute_all, the task terms and the stabilizer). Optional: `paper` (the paper's
+//! formulation instead of the structured one) and a robot file.
 
 use balance::experiment::{Config, Row, Simulation};
-use balance::Model;
+use balance::{Formulation, Robot, RobotSpec};
 use std::hint::black_box;
 
 fn main() {
-    let mut args = std::env::args().skip(1);
-    let part = args.next().unwrap_or_else(|| "row4".to_string());
-    let n: usize = args.next().map_or(1000, |s| s.parse().expect("a count"));
-    let setup_row = match part.as_str() {
-        "row1" | "fo-pinv" | "mo-pinv" | "mo-pinv-dense" => Row::PinvPinv,
-        "row5" | "nonseq" => Row::NonSequential,
-        _ => Row::QpQp,
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let part = args.first().cloned().unwrap_or_else(|| "row4".to_string());
+    let n: usize = args.get(1).map_or(1000, |s| s.parse().expect("a count"));
+    let paper = args.iter().any(|a| a == "paper");
+    let robot = match args.iter().find(|a| a.ends_with(".toml")) {
+        Some(path) => RobotSpec::from_toml_file(path)
+            .and_then(|s| s.load())
+            .expect("the robot file"),
+        None => Robot::humanoid().expect("the paper's robot"),
     };
-    let model = Model::humanoid();
-    let config = Config::default_for(&model);
-    let mut sim = Simulation::new(&model, config).expect("humanoid");
-    for _ in 0..100 {
-        sim.step(setup_row).expect("the experiment runs");
+    let digit = part
+        .chars()
+        .last()
+        .and_then(|c| c.to_digit(10))
+        .unwrap_or(4) as usize;
+    let row = Row::ALL[digit.clamp(1, 5) - 1];
+    let mut config = Config::default_for(&robot.model, &robot.task);
+    if paper {
+        config.formulation = Formulation::Paper;
     }
-    sim.control(setup_row).expect("the experiment runs");
-    let s = &mut *sim;
-    let f = s.wrench;
+    let mut sim = Simulation::new(&robot.model, &robot.task, &robot.posture, config, row)
+        .expect("the controller");
+    for _ in 0..100 {
+        sim.step().expect("the experiment runs");
+    }
+    sim.control().expect("the experiment runs");
     for _ in 0..n {
-        let ok = match part.as_str() {
-            "row1" => s.control(Row::PinvPinv).is_ok(),
-            "row4" => s.control(Row::QpQp).is_ok(),
-            "row5" => s.control(Row::NonSequential).is_ok(),
-            "fo-qp" => s.fo_qp.solve(&s.inputs, &s.targets).is_ok(),
-            "mo-qp" => s.mo_qp.solve(&s.inputs, &s.targets, &f).is_ok(),
-            "nonseq" => s.nonseq.solve(&s.inputs, &s.targets).is_ok(),
-            "fo-pinv" => s.fo_pinv.solve(&s.inputs, &s.targets).is_ok(),
-            "mo-pinv" => s.mo_pinv.solve(&s.inputs, &s.targets, &f).is_ok(),
-            "mo-pinv-dense" => {
-                let mut inputs = s.inputs.clone();
-                inputs.layout = None;
-                s.mo_pinv.solve(&inputs, &s.targets, &f).is_ok()
-            }
-            "dynamics" => {
-                balance::compute_all(&s.model, &mut s.data, &s.q, &s.qd);
-                s.inputs.fill(&s.data, &s.q, &s.qd);
-                s.reference.update(s.t, &s.data, &s.inputs, &mut s.targets);
-                true
-            }
-            other => panic!("unknown part {other:?}"),
+        let ok = if part.starts_with("row") {
+            sim.control().is_ok()
+        } else if part.starts_with("fo") {
+            sim.controller.solve_forces().is_ok()
+        } else if part.starts_with("mo") {
+            sim.controller.solve_motion().is_ok()
+        } else if part == "dynamics" {
+            let (q, qd, r) = (&sim.q, &sim.qd, &sim.references);
+            sim.controller.update(q, qd, r).is_ok()
+        } else {
+            panic!("unknown part {part:?}")
         };
         black_box(ok);
     }
-    println!("{part} x {n}: qdd[6] = {:.6e}", sim.accel[6]);
+    println!("{part} x {n}: qdd[6] = {:.6e}", sim.controller.qdd()[6]);
 }

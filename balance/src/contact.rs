@@ -2,7 +2,7 @@
 //! contact-wrench cone, as rows on one foot's wrench.
 //!
 //! Every row here acts on a sole wrench `F_k = [f_x, f_y, f_z, m_x, m_y, m_z]` expressed in
-//! the sole frame about the sole centre (balance.md sec. 3), and reads `row . F_k <= 0`.
+//! the sole frame about the sole centre (docs/balance.md, "Conventions"), and reads `row . F_k <= 0`.
 //! Because the wrench is in the sole frame, the rows are **constant**: a controller writes them
 //! into its QP once, at construction.
 //!
@@ -14,10 +14,10 @@
 //!   `tau_min = -mu (X + Y) f_z + |Y f_x - mu m_x| + |X f_y - mu m_y|` and
 //!   `tau_max = mu (X + Y) f_z - |Y f_x + mu m_x| - |X f_y + mu m_y|`.
 //!
-//! A minimum normal force `f_z >= f_min` is a bound on the QP's variable, not a row (see
-//! [`ContactModel::min_normal_force`]).
+//! A minimum normal force `f_z >= f_min` ([`ContactModel::min_normal_force`]) is a bound on
+//! the QP's variable (or a row, where the structured FO-QP has eliminated that wrench).
 
-use crate::model::SoleGeometry;
+use crate::task::SoleGeometry;
 
 /// A row on one foot's wrench `[f; m]`, read `row . F <= 0`.
 pub type WrenchRow = [f64; 6];
@@ -66,10 +66,10 @@ pub fn cwc_rows(mu: f64, sole: &SoleGeometry) -> [WrenchRow; 16] {
 pub struct ContactModel {
     /// Friction coefficient of the pyramid (and of the cone).
     pub mu: f64,
-    /// The sole rectangle (for the cone rows and the CoP metric).
-    pub sole: SoleGeometry,
-    /// `f_z >= f_min` as a bound on each normal force (`0` also gives `f_z >= 0`, which the
-    /// pyramid implies anyway; `None`: no bound).
+    /// The 16 rows of the contact-wrench cone per foot instead of the 4 of the pyramid.
+    pub cone: bool,
+    /// `f_z >= f_min` on each normal force (`0` also gives `f_z >= 0`, which the pyramid
+    /// implies anyway; `None`: no such constraint).
     pub min_normal_force: Option<f64>,
 }
 
@@ -77,52 +77,34 @@ impl Default for ContactModel {
     fn default() -> Self {
         ContactModel {
             mu: DEFAULT_FRICTION,
-            sole: SoleGeometry::default(),
+            cone: false,
             min_normal_force: None,
         }
     }
 }
 
 impl ContactModel {
-    /// The pyramid with friction `mu` on a sole of the given geometry.
-    pub fn new(mu: f64, sole: SoleGeometry) -> Self {
+    /// The pyramid with friction `mu`.
+    pub fn new(mu: f64) -> Self {
         ContactModel {
             mu,
-            sole,
-            min_normal_force: None,
+            ..ContactModel::default()
         }
     }
 
-    /// Writes the rows for `feet` feet into `c` / `l` / `u` (`row . F_k <= 0`, `F` the stacked
-    /// wrenches starting at column `col0`): 4 pyramid rows per foot when `c` has `4 feet` rows,
-    /// the 16 cone rows per foot when it has `16 feet` rows.
-    ///
-    /// # Panics
-    /// If the number of rows is neither.
-    pub fn write_rows<const N: usize>(
-        &self,
-        feet: usize,
-        col0: usize,
-        c: &mut [[f64; N]],
-        l: &mut [f64],
-        u: &mut [f64],
-    ) {
-        let per_foot = c.len() / feet.max(1);
-        assert!(
-            (per_foot == 4 || per_foot == 16) && per_foot * feet == c.len(),
-            "{} rows for {feet} feet: expected 4 (pyramid) or 16 (cone) per foot",
-            c.len()
-        );
-        let cone = cwc_rows(self.mu, &self.sole);
-        for k in 0..feet {
-            for r in 0..per_foot {
-                let row = &mut c[k * per_foot + r];
-                row.fill(0.0);
-                row[col0 + 6 * k..col0 + 6 * k + 6].copy_from_slice(&cone[r]);
-                l[k * per_foot + r] = f64::NEG_INFINITY;
-                u[k * per_foot + r] = 0.0;
-            }
+    /// Rows per foot: 4 (pyramid) or 16 (cone).
+    pub fn rows_per_foot(&self) -> usize {
+        if self.cone {
+            16
+        } else {
+            4
         }
+    }
+
+    /// The rows of one foot (the first [`ContactModel::rows_per_foot`] are used):
+    /// `row . F_k <= 0`.
+    pub fn foot_rows(&self, sole: &SoleGeometry) -> [WrenchRow; 16] {
+        cwc_rows(self.mu, sole)
     }
 
     /// The worst violation of the friction pyramid by one foot's wrench, in newtons
@@ -137,8 +119,8 @@ impl ContactModel {
 
     /// The worst violation of the 16 cone rows (newtons for force rows, newton-metres for the
     /// others), 0 if inside.
-    pub fn cone_violation(&self, f: &[f64]) -> f64 {
-        cwc_rows(self.mu, &self.sole)
+    pub fn cone_violation(&self, sole: &SoleGeometry, f: &[f64]) -> f64 {
+        cwc_rows(self.mu, sole)
             .iter()
             .map(|r| r.iter().zip(f).map(|(a, b)| a * b).sum::<f64>())
             .fold(0.0, f64::max)

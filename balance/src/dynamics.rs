@@ -5,7 +5,7 @@
 //!
 //! - `q = (p_B, quat_B [x, y, z, w], theta)`, `qd = (v_B, omega_B, thetad)`: the base twist is
 //!   expressed in the **base frame**, linear first (Pinocchio's free-flyer). The quaternion
-//!   is normalized when read. 26 velocity coordinates for the humanoid.
+//!   is normalized when read.
 //! - Equation of motion: `M(q) qdd + b(q, qd) + g(q) = S^T tau + sum_k J_k^T F_k`, where
 //!   `b` is the velocity term (RNEA with `qdd = 0` and no gravity) and `g` the gravity term
 //!   (RNEA with `qd = qdd = 0`; `g(q) = -J_com^T m g0`, so for an upright base its linear rows
@@ -13,49 +13,49 @@
 //! - `A_B` = rows 0..6 of `M` (6 x nv), `C_B` = rows 0..6 of `b`, `G_B` = rows 0..6 of `g`.
 //!   `A_B qd` is the robot's spatial momentum in the base frame about the base origin,
 //!   `[linear; angular]`.
-//! - **Feet** (sole frames): the 6 x nv Jacobian `J_k` is *LOCAL* — it maps `qd` to the
-//!   sole frame's twist in the sole frame, linear first (Pinocchio `getFrameJacobian(...,
-//!   LOCAL)`). `Jdot_k qd` is the sole frame's *spatial* acceleration at `qdd = 0`, in the sole
-//!   frame (Pinocchio `getFrameAcceleration(..., LOCAL)` after `forwardKinematics(q, qd, 0)`),
-//!   so that the sole's spatial acceleration is `J_k qdd + Jdot_k qd`.
-//!   `P_c = [J_R[:, 0:6]^T  J_L[:, 0:6]^T]` (6 x 12) maps the sole wrenches
-//!   `F_k = [force; moment]` (in the sole frame, about the sole centre) to the base rows.
-//! - **Hands** (points): the 3 x nv Jacobian is the linear part in world axes
-//!   (*LOCAL_WORLD_ALIGNED*), and `Jdot qd` the point's *classical* linear acceleration at
-//!   `qdd = 0` (spatial linear acceleration plus `omega x v`), so that the point's
-//!   acceleration in world axes is `J qdd + Jdot qd`.
+//! - Frame Jacobians ([`frame_jacobian`]): `Local` maps `qd` to the frame's twist in its own
+//!   axes, linear first (Pinocchio `LOCAL`); [`frame_acceleration`] is the frame's *spatial*
+//!   acceleration at `qdd = 0` in the same axes, so that the frame's spatial acceleration is
+//!   `J qdd + Jdot qd`. Points ([`point_jacobian`]): the 3 x nv linear Jacobian in world axes
+//!   (*LOCAL_WORLD_ALIGNED*) and the *classical* linear acceleration at `qdd = 0`
+//!   ([`point_acceleration`]: spatial linear acceleration plus `omega x v`).
 //! - Centroidal momentum: linear momentum and angular momentum about the CoM, world axes.
+//!
+//! # The passes
+//!
+//! [`compute_all`] and [`crba`] are built from the same passes over the tree (as in
+//! Pinocchio): forward kinematics (placements, joint motion subspaces in world), the
+//! velocity pass (velocities and accelerations at `qdd = 0`), the composite-inertia pass
+//! (each body's inertia in world, summed over its subtree) and, for `compute_all`, the bias
+//! force pass.
 //!
 //! # Allocation
 //!
-//! [`Data::new`] allocates everything once; [`forward_kinematics`], [`compute_all`], [`crba`],
-//! [`rnea`], [`frame_jacobian`] and [`integrate_into`] allocate nothing.
+//! [`Data::new`] allocates everything once; the algorithms allocate nothing.
 //!
 //! # Example
 //!
 //! ```
-//! use balance::{compute_all, initial_posture, Data, Model};
+//! use balance::{compute_all, Data, Model, Robot};
 //! use nalgebra::DVector;
 //!
-//! let model = Model::humanoid();
-//! let mut data = Data::new(&model);
-//! let q = initial_posture(&model).unwrap();
+//! let robot = Robot::humanoid().unwrap();
+//! let model = &robot.model;
+//! let mut data = Data::new(model);
 //! let qd = DVector::zeros(model.nv());
-//! compute_all(&model, &mut data, &q, &qd);
+//! compute_all(model, &mut data, &robot.posture, &qd);
 //!
 //! // Standing still: the base rows of the gravity term carry the weight (m g up, base axes).
 //! assert!((data.g_b()[2] - 6.0 * 9.81).abs() < 1e-9);
 //! assert!(data.c_b().norm() < 1e-12);
-//! // Both soles lie flat on the ground, the CoM is above the middle of the feet.
-//! for k in 0..2 {
-//!     assert!(data.sole_placement(k).translation.z.abs() < 1e-12);
+//! assert_eq!(data.a_b().shape(), (6, 26));
+//! // Both soles lie flat on the ground.
+//! for foot in robot.task.feet {
+//!     assert!(data.frame_placement(foot).translation.z.abs() < 1e-12);
 //! }
-//! assert!(data.com().xy().norm() < 1e-9);
-//! assert_eq!(data.sole_jacobian(0).shape(), (6, 26));
-//! assert_eq!(data.p_c().shape(), (6, 12));
 //! ```
 
-use crate::model::{FrameId, Model, ModelError};
+use crate::model::{FrameId, Model};
 use crate::spatial::{axis_angle, exp6, Force, Inertia, Motion, Se3};
 use nalgebra::{
     DMatrix, DVector, Matrix3, Matrix3xX, Matrix6xX, Quaternion, UnitQuaternion, Vector3, Vector6,
@@ -75,7 +75,6 @@ pub enum ReferenceFrame {
 /// All world-frame spatial quantities are expressed in world axes about the world origin.
 #[derive(Clone, Debug)]
 pub struct Data {
-    n: usize,
     // Per body.
     limi: Vec<Se3>,
     omi: Vec<Se3>,
@@ -103,25 +102,14 @@ pub struct Data {
     gravity: DVector<f64>,
     mass_matrix: DMatrix<f64>,
     tau: DVector<f64>,
-    feet: Vec<FrameId>,
-    hands: Vec<FrameId>,
-    feet_j: Vec<Matrix6xX<f64>>,
-    feet_jdot: Vec<Vector6<f64>>,
-    hands_j: Vec<Matrix3xX<f64>>,
-    hands_jdot: Vec<Vector3<f64>>,
-    p_c: Matrix6xX<f64>,
-    j_c: DMatrix<f64>,
 }
 
 impl Data {
-    /// Allocates the workspace for `model` (its feet and hands included).
+    /// Allocates the workspace for `model`.
     pub fn new(model: &Model) -> Data {
         let nb = model.bodies().len();
         let nv = model.nv();
-        let nf = model.feet().len();
-        let nh = model.hands().len();
         Data {
-            n: model.n_joints(),
             limi: vec![Se3::identity(); nb],
             omi: vec![Se3::identity(); nb],
             os: vec![Motion::zero(); nb],
@@ -145,14 +133,6 @@ impl Data {
             gravity: DVector::zeros(nv),
             mass_matrix: DMatrix::zeros(nv, nv),
             tau: DVector::zeros(nv),
-            feet: model.feet().to_vec(),
-            hands: model.hands().to_vec(),
-            feet_j: vec![Matrix6xX::zeros(nv); nf],
-            feet_jdot: vec![Vector6::zeros(); nf],
-            hands_j: vec![Matrix3xX::zeros(nv); nh],
-            hands_jdot: vec![Vector3::zeros(); nh],
-            p_c: Matrix6xX::zeros(6 * nf),
-            j_c: DMatrix::zeros(6 * nf, model.n_joints()),
         }
     }
 
@@ -217,47 +197,6 @@ impl Data {
     pub fn tau(&self) -> &DVector<f64> {
         &self.tau
     }
-    /// Number of feet (sole frames) of the model.
-    pub fn n_feet(&self) -> usize {
-        self.feet.len()
-    }
-    /// Number of hand points of the model.
-    pub fn n_hands(&self) -> usize {
-        self.hands.len()
-    }
-    /// Foot `k`'s 6 x nv Jacobian, LOCAL (sole frame, linear first).
-    pub fn sole_jacobian(&self, k: usize) -> &Matrix6xX<f64> {
-        &self.feet_j[k]
-    }
-    /// Foot `k`'s `Jdot qd`: the sole frame's spatial acceleration at `qdd = 0`, LOCAL.
-    pub fn sole_jdot_qd(&self, k: usize) -> &Vector6<f64> {
-        &self.feet_jdot[k]
-    }
-    /// Foot `k`'s sole frame in world.
-    pub fn sole_placement(&self, k: usize) -> &Se3 {
-        &self.omf[self.feet[k].0]
-    }
-    /// Hand `k`'s 3 x nv linear Jacobian in world axes.
-    pub fn hand_jacobian(&self, k: usize) -> &Matrix3xX<f64> {
-        &self.hands_j[k]
-    }
-    /// Hand `k`'s classical linear acceleration at `qdd = 0`, world axes.
-    pub fn hand_jdot_qd(&self, k: usize) -> &Vector3<f64> {
-        &self.hands_jdot[k]
-    }
-    /// Hand `k`'s position in world.
-    pub fn hand_position(&self, k: usize) -> Vector3<f64> {
-        self.omf[self.hands[k].0].translation
-    }
-    /// `P_c = [J_1[:, 0:6]^T ... J_nf[:, 0:6]^T]` (6 x 6 nf; 6 x 12 for two feet): maps the
-    /// stacked sole wrenches to the base rows of the equation of motion.
-    pub fn p_c(&self) -> &Matrix6xX<f64> {
-        &self.p_c
-    }
-    /// The joint columns of the stacked sole Jacobians (6 nf x n; 12 x 20 for the humanoid).
-    pub fn contact_jacobian_joints(&self) -> &DMatrix<f64> {
-        &self.j_c
-    }
 }
 
 #[inline]
@@ -286,7 +225,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &DVector<f64>) {
         let p = body.parent().unwrap_or(0);
         let jp = body.joint_placement();
         let parent = data.omi[p];
-        let angle = q[6 + b];
+        let angle = q[model.idx_q(b)];
         let rotation = match body.fast_axis() {
             Some((k, sign)) => rotate_columns(&parent.rotation, k, sign * angle),
             None => parent.rotation * jp.rotation * axis_angle(body.axis(), angle),
@@ -327,71 +266,93 @@ fn rotate_columns(r: &Matrix3<f64>, k: usize, angle: f64) -> Matrix3<f64> {
     out
 }
 
-/// Everything the balance controllers need for one state, allocation-free:
-/// forward kinematics of all bodies and frames; CoM, its velocity and the centroidal
-/// momentum; `A_B` (via composite rigid-body inertias), `C_B` and the whole bias `b`,
-/// `G_B` and the whole gravity term `g`; for every foot the LOCAL 6 x nv Jacobian and
-/// `Jdot qd`, `P_c` and the stacked joint part; for every hand the world-axes 3 x nv linear
-/// Jacobian and classical `Jdot qd`. (The whole `M` is [`crba`]'s.)
-///
-/// Panics if `q.len() != model.nq()` or `qd.len() != model.nv()`.
-pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) {
-    check_len("qd", qd.len(), model.nv());
-    forward_kinematics(model, data, q);
-    let bodies = model.bodies();
-    let nb = bodies.len();
-
-    // Velocities and accelerations at qdd = 0 (world frame, about the world origin).
+/// The velocity pass (after [`forward_kinematics`]): every body's spatial velocity and its
+/// spatial acceleration at `qdd = 0`, in world axes about the world origin.
+fn velocity_pass(model: &Model, data: &mut Data, qd: &DVector<f64>) {
     let base_twist = Motion::new(
         Vector3::new(qd[0], qd[1], qd[2]),
         Vector3::new(qd[3], qd[4], qd[5]),
     );
     data.ov[0] = data.omi[0].act_motion(&base_twist);
     data.oa[0] = Motion::zero();
-    for b in 1..nb {
-        let p = bodies[b].parent().unwrap_or(0);
-        let sq = data.os[b] * qd[5 + b];
+    for (b, body) in model.bodies().iter().enumerate().skip(1) {
+        let p = body.parent().unwrap_or(0);
+        let sq = data.os[b] * qd[model.idx_v(b)];
         let v = data.ov[p] + sq;
         data.oa[b] = data.oa[p] + v.cross_motion(&sq);
         data.ov[b] = v;
     }
+}
 
-    // Inertias, momenta and bias forces.
-    let mut momentum = Force::zero();
-    for b in 0..nb {
+/// The composite-inertia pass (after [`forward_kinematics`]): each body's inertia in world
+/// (`oinertia`) and the sum over its subtree (`ocomposite`); then the total mass and the CoM.
+fn composite_pass(model: &Model, data: &mut Data) {
+    let bodies = model.bodies();
+    for b in 0..bodies.len() {
         let inertia = bodies[b].central_inertia().placed(&data.omi[b]);
-        let h = inertia.mul_motion(&data.ov[b]);
-        momentum += h;
-        data.oforce[b] = inertia.mul_motion(&data.oa[b]) + data.ov[b].cross_force(&h);
         data.oinertia[b] = inertia;
         data.ocomposite[b] = inertia;
     }
-    for b in (1..nb).rev() {
+    for b in (1..bodies.len()).rev() {
         let p = bodies[b].parent().unwrap_or(0);
         let ic = data.ocomposite[b];
         data.ocomposite[p] += ic;
-        let f = data.oforce[b];
-        data.oforce[p] += f;
     }
     let total = data.ocomposite[0];
     data.total_mass = total.mass;
     data.com = total.com();
+}
+
+/// The bias-force pass (after the velocity and composite passes): each body's
+/// `I a + v x* I v` at `qdd = 0`, summed over its subtree (`oforce`), and the momentum.
+fn bias_force_pass(model: &Model, data: &mut Data) {
+    let bodies = model.bodies();
+    let mut momentum = Force::zero();
+    for b in 0..bodies.len() {
+        let inertia = &data.oinertia[b];
+        let h = inertia.mul_motion(&data.ov[b]);
+        momentum += h;
+        data.oforce[b] = inertia.mul_motion(&data.oa[b]) + data.ov[b].cross_force(&h);
+    }
+    for b in (1..bodies.len()).rev() {
+        let p = bodies[b].parent().unwrap_or(0);
+        let f = data.oforce[b];
+        data.oforce[p] += f;
+    }
     data.momentum = momentum;
-    data.com_velocity = momentum.linear / total.mass;
+    data.com_velocity = momentum.linear / data.total_mass;
+}
+
+/// Everything the balance controllers need from the tree for one state, allocation-free:
+/// forward kinematics of all bodies and frames; CoM, its velocity and the centroidal
+/// momentum; `A_B` (via composite rigid-body inertias), `C_B` and the whole bias `b`,
+/// `G_B` and the whole gravity term `g`; and the velocities and accelerations that the
+/// frame functions ([`frame_jacobian`], [`frame_acceleration`], [`point_jacobian`],
+/// [`point_acceleration`]) read. (The whole `M` is [`crba`]'s.)
+///
+/// Panics if `q.len() != model.nq()` or `qd.len() != model.nv()`.
+pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) {
+    check_len("qd", qd.len(), model.nv());
+    forward_kinematics(model, data, q);
+    velocity_pass(model, data, qd);
+    composite_pass(model, data);
+    bias_force_pass(model, data);
 
     let a_up = -model.gravity();
     let base = data.omi[0];
     // Joint columns of A_B, joint entries of b and g.
-    for b in 1..nb {
+    for b in 1..model.bodies().len() {
+        let v = model.idx_v(b);
         let s = data.os[b];
         let ic = &data.ocomposite[b];
         let col = base.act_inv_force(&ic.mul_motion(&s)).to_vector();
-        data.a_b.set_column(5 + b, &col);
-        data.bias[5 + b] = s.dot(&data.oforce[b]);
+        data.a_b.set_column(v, &col);
+        data.bias[v] = s.dot(&data.oforce[b]);
         let gf = Force::new(a_up * ic.mass, ic.first_moment.cross(&a_up));
-        data.gravity[5 + b] = s.dot(&gf);
+        data.gravity[v] = s.dot(&gf);
     }
     // Base block of A_B: the composite inertia of the whole robot in the base frame.
+    let total = data.ocomposite[0];
     base_block(&base, &total, &mut data.a_b);
     data.c_b = base.act_inv_force(&data.oforce[0]).to_vector();
     let g0 = Force::new(a_up * total.mass, total.first_moment.cross(&a_up));
@@ -399,58 +360,6 @@ pub fn compute_all(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVecto
     for k in 0..6 {
         data.bias[k] = data.c_b[k];
         data.gravity[k] = data.g_b[k];
-    }
-
-    // Feet.
-    for k in 0..data.feet.len() {
-        let id = data.feet[k];
-        let body = model.frame(id).body();
-        let omf = data.omf[id.0];
-        local_jacobian_support(
-            model,
-            &data.omi[0],
-            &data.os,
-            body,
-            &omf,
-            &mut data.feet_j[k],
-        );
-        data.feet_jdot[k] = omf.act_inv_motion(&data.oa[body]).to_vector();
-    }
-    let n = data.n;
-    for k in 0..data.feet.len() {
-        let jk = &data.feet_j[k];
-        data.p_c
-            .fixed_view_mut::<6, 6>(0, 6 * k)
-            .copy_from(&jk.fixed_view::<6, 6>(0, 0).transpose());
-        for j in 0..n {
-            data.j_c
-                .fixed_view_mut::<6, 1>(6 * k, j)
-                .copy_from(&jk.fixed_view::<6, 1>(0, 6 + j));
-        }
-    }
-
-    // Hands.
-    for k in 0..data.hands.len() {
-        let id = data.hands[k];
-        let body = model.frame(id).body();
-        let p = data.omf[id.0].translation;
-        let jac = &mut data.hands_j[k];
-        let rel = p - base.translation;
-        for c in 0..3 {
-            let r = base.rotation.column(c).into_owned();
-            jac.set_column(c, &r);
-            jac.set_column(c + 3, &r.cross(&rel));
-        }
-        let mut b = body;
-        while b != 0 {
-            let s = data.os[b];
-            jac.set_column(5 + b, &(s.linear + s.angular.cross(&p)));
-            b = bodies[b].parent().unwrap_or(0);
-        }
-        let v = data.ov[body];
-        let a = data.oa[body];
-        let vp = v.linear + v.angular.cross(&p);
-        data.hands_jdot[k] = a.linear + a.angular.cross(&p) + v.angular.cross(&vp);
     }
 }
 
@@ -469,17 +378,18 @@ fn base_block(base: &Se3, total: &Inertia, a_b: &mut Matrix6xX<f64>) {
     }
 }
 
-/// Writes the base columns and the columns of the joints supporting `body` of the LOCAL
-/// Jacobian of a frame placed at `omf` on `body`. Other columns are left untouched.
-fn local_jacobian_support(
+/// Writes the base columns and the columns of the joints supporting the frame's body of the
+/// Jacobian of the frame placed at `omf`; the other columns are left untouched (they are
+/// zero for this frame). Crate-internal: the controllers zero their buffers once and then
+/// write the supporting columns only.
+pub(crate) fn frame_jacobian_support(
     model: &Model,
-    base: &Se3,
-    os: &[Motion],
+    data: &Data,
     body: usize,
     omf: &Se3,
     jac: &mut Matrix6xX<f64>,
 ) {
-    let fm0 = omf.inv_compose(base);
+    let fm0 = omf.inv_compose(&data.omi[0]);
     for c in 0..3 {
         let r = fm0.rotation.column(c).into_owned();
         let l = fm0.translation.cross(&r);
@@ -490,8 +400,32 @@ fn local_jacobian_support(
     }
     let mut b = body;
     while b != 0 {
-        let m = omf.act_inv_motion(&os[b]);
-        jac.set_column(5 + b, &m.to_vector());
+        let m = omf.act_inv_motion(&data.os[b]);
+        jac.set_column(model.idx_v(b), &m.to_vector());
+        b = model.bodies()[b].parent().unwrap_or(0);
+    }
+}
+
+/// [`point_jacobian`] on the supporting columns only (see [`frame_jacobian_support`]).
+pub(crate) fn point_jacobian_support(
+    model: &Model,
+    data: &Data,
+    frame: FrameId,
+    jac: &mut Matrix3xX<f64>,
+) {
+    let body = model.frame(frame).body();
+    let p = data.omf[frame.0].translation;
+    let base = &data.omi[0];
+    let rel = p - base.translation;
+    for c in 0..3 {
+        let r = base.rotation.column(c).into_owned();
+        jac.set_column(c, &r);
+        jac.set_column(c + 3, &r.cross(&rel));
+    }
+    let mut b = body;
+    while b != 0 {
+        let s = data.os[b];
+        jac.set_column(model.idx_v(b), &(s.linear + s.angular.cross(&p)));
         b = model.bodies()[b].parent().unwrap_or(0);
     }
 }
@@ -510,49 +444,72 @@ pub fn frame_jacobian(
     out.fill(0.0);
     let body = model.frame(frame).body();
     let omf = data.omf[frame.0];
-    match reference {
-        ReferenceFrame::Local => {
-            local_jacobian_support(model, &data.omi[0], &data.os, body, &omf, out)
-        }
-        ReferenceFrame::LocalWorldAligned => {
-            let aligned = Se3::new(Matrix3::identity(), omf.translation);
-            local_jacobian_support(model, &data.omi[0], &data.os, body, &aligned, out);
-        }
-    }
+    let at = match reference {
+        ReferenceFrame::Local => omf,
+        ReferenceFrame::LocalWorldAligned => Se3::new(Matrix3::identity(), omf.translation),
+    };
+    frame_jacobian_support(model, data, body, &at, out);
+}
+
+/// The frame's spatial acceleration at `qdd = 0` (`Jdot qd`), in its own axes (`Local`) or
+/// world axes at its origin (`LocalWorldAligned`), after [`compute_all`].
+pub fn frame_acceleration(
+    model: &Model,
+    data: &Data,
+    frame: FrameId,
+    reference: ReferenceFrame,
+) -> Motion {
+    let body = model.frame(frame).body();
+    let omf = data.omf[frame.0];
+    let at = match reference {
+        ReferenceFrame::Local => omf,
+        ReferenceFrame::LocalWorldAligned => Se3::new(Matrix3::identity(), omf.translation),
+    };
+    at.act_inv_motion(&data.oa[body])
+}
+
+/// The 3 x nv linear Jacobian of a frame's origin in world axes (the top rows of the
+/// `LocalWorldAligned` [`frame_jacobian`]), after [`forward_kinematics`]. Allocates nothing.
+pub fn point_jacobian(model: &Model, data: &Data, frame: FrameId, out: &mut Matrix3xX<f64>) {
+    check_len("Jacobian output", out.ncols(), model.nv());
+    out.fill(0.0);
+    point_jacobian_support(model, data, frame, out);
+}
+
+/// The classical linear acceleration of a frame's origin at `qdd = 0` (world axes), after
+/// [`compute_all`]: the spatial linear acceleration plus `omega x v`.
+pub fn point_acceleration(model: &Model, data: &Data, frame: FrameId) -> Vector3<f64> {
+    let body = model.frame(frame).body();
+    let p = data.omf[frame.0].translation;
+    let v = data.ov[body];
+    let a = data.oa[body];
+    let vp = v.linear + v.angular.cross(&p);
+    a.linear + a.angular.cross(&p) + v.angular.cross(&vp)
 }
 
 /// The whole joint-space inertia matrix `M(q)` by the composite-rigid-body algorithm (also
 /// refreshes forward kinematics, `A_B` and the CoM). Allocates nothing.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
     forward_kinematics(model, data, q);
+    composite_pass(model, data);
     let bodies = model.bodies();
-    let nb = bodies.len();
-    for b in 0..nb {
-        let inertia = bodies[b].central_inertia().placed(&data.omi[b]);
-        data.oinertia[b] = inertia;
-        data.ocomposite[b] = inertia;
-    }
-    for b in (1..nb).rev() {
-        let p = bodies[b].parent().unwrap_or(0);
-        let ic = data.ocomposite[b];
-        data.ocomposite[p] += ic;
-    }
-    let total = data.ocomposite[0];
-    data.com = total.com();
     let base = data.omi[0];
+    let total = data.ocomposite[0];
     base_block(&base, &total, &mut data.a_b);
     data.mass_matrix.fill(0.0);
-    for b in 1..nb {
+    for b in 1..bodies.len() {
+        let vb = model.idx_v(b);
         let f = data.ocomposite[b].mul_motion(&data.os[b]);
         let mut a = b;
         while a != 0 {
+            let va = model.idx_v(a);
             let m = data.os[a].dot(&f);
-            data.mass_matrix[(5 + a, 5 + b)] = m;
-            data.mass_matrix[(5 + b, 5 + a)] = m;
+            data.mass_matrix[(va, vb)] = m;
+            data.mass_matrix[(vb, va)] = m;
             a = bodies[a].parent().unwrap_or(0);
         }
         let col = base.act_inv_force(&f).to_vector();
-        data.a_b.set_column(5 + b, &col);
+        data.a_b.set_column(vb, &col);
     }
     for r in 0..6 {
         for c in 0..model.nv() {
@@ -602,14 +559,14 @@ pub fn rnea<'d>(
         let p = body.parent().unwrap_or(0);
         let jp = body.joint_placement();
         let lm = Se3::new(
-            jp.rotation * axis_angle(body.axis(), q[6 + b]),
+            jp.rotation * axis_angle(body.axis(), q[model.idx_q(b)]),
             jp.translation,
         );
         data.limi[b] = lm;
         let s = Motion::new(Vector3::zeros(), *body.axis());
-        let sq = s * qd[5 + b];
+        let sq = s * qd[model.idx_v(b)];
         let v = lm.act_inv_motion(&data.v[p]) + sq;
-        let a = lm.act_inv_motion(&data.a[p]) + s * qdd[5 + b] + v.cross_motion(&sq);
+        let a = lm.act_inv_motion(&data.a[p]) + s * qdd[model.idx_v(b)] + v.cross_motion(&sq);
         let i = body.inertia();
         data.f[b] = i.mul_motion(&a) + v.cross_force(&i.mul_motion(&v));
         data.v[b] = v;
@@ -618,7 +575,7 @@ pub fn rnea<'d>(
     for b in (1..nb).rev() {
         let body = &bodies[b];
         let p = body.parent().unwrap_or(0);
-        data.tau[5 + b] = body.axis().dot(&data.f[b].angular);
+        data.tau[model.idx_v(b)] = body.axis().dot(&data.f[b].angular);
         let fp = data.limi[b].act_force(&data.f[b]);
         data.f[p] += fp;
     }
@@ -660,73 +617,8 @@ pub fn integrate_into(model: &Model, q: &DVector<f64>, dq: &DVector<f64>, out: &
     out[4] = c.y;
     out[5] = c.z;
     out[6] = c.w;
-    for j in 0..model.n_joints() {
-        out[7 + j] = q[7 + j] + dq[6 + j];
+    for b in 1..model.bodies().len() {
+        let (iq, iv) = (model.idx_q(b), model.idx_v(b));
+        out[iq] = q[iq] + dq[iv];
     }
-}
-
-/// Knee bend of [`initial_posture`] (rad).
-pub const INITIAL_KNEE_BEND: f64 = 0.6;
-/// Elbow bend of [`initial_posture`] (rad) (the arms are not straight, which would make the
-/// hand Jacobians singular).
-pub const INITIAL_ELBOW_BEND: f64 = 0.5;
-
-/// A bent-knee standing posture for the humanoid (or any model with its joint names and two
-/// feet): knees at [`INITIAL_KNEE_BEND`], hip and ankle pitch such that the soles stay flat
-/// with an upright base and the CoM is above the midpoint of the two sole centres; elbows at
-/// [`INITIAL_ELBOW_BEND`] (forearms forward); other joints 0. The base is then placed so that
-/// both soles lie on the ground plane z = 0 and the soles' midpoint is at the world origin.
-///
-/// Errors with [`ModelError::UnknownJoint`] or [`ModelError::UnknownFrame`] if the model lacks
-/// the humanoid's pitch joints or its two feet.
-pub fn initial_posture(model: &Model) -> Result<DVector<f64>, ModelError> {
-    if model.feet().len() != 2 {
-        return Err(ModelError::UnknownFrame(
-            crate::model::DEFAULT_FEET[0].into(),
-        ));
-    }
-    let idx = |n: &str| model.joint_index(n);
-    let knees = [idx("r_knee_pitch")?, idx("l_knee_pitch")?];
-    let hips = [idx("r_hip_pitch")?, idx("l_hip_pitch")?];
-    let ankles = [idx("r_ankle_pitch")?, idx("l_ankle_pitch")?];
-    let elbows = [idx("r_elbow_pitch").ok(), idx("l_elbow_pitch").ok()];
-    let mut data = Data::new(model);
-    let mut q = model.neutral();
-    let qd = DVector::zeros(model.nv());
-    let set = |q: &mut DVector<f64>, hip: f64| {
-        for k in 0..2 {
-            q[7 + knees[k]] = INITIAL_KNEE_BEND;
-            q[7 + hips[k]] = hip;
-            q[7 + ankles[k]] = -(hip + INITIAL_KNEE_BEND);
-            if let Some(e) = elbows[k] {
-                q[7 + e] = -INITIAL_ELBOW_BEND;
-            }
-        }
-    };
-    let offset = |q: &DVector<f64>, data: &mut Data| -> (f64, Vector3<f64>) {
-        compute_all(model, data, q, &qd);
-        let mid = (data.sole_placement(0).translation + data.sole_placement(1).translation) * 0.5;
-        (data.com().x - mid.x, mid)
-    };
-    // Secant iterations on the hip pitch.
-    let (mut h0, mut h1) = (-0.5 * INITIAL_KNEE_BEND, -0.5 * INITIAL_KNEE_BEND + 0.02);
-    set(&mut q, h0);
-    let (mut f0, _) = offset(&q, &mut data);
-    for _ in 0..30 {
-        set(&mut q, h1);
-        let (f1, _) = offset(&q, &mut data);
-        if f1.abs() < 1e-13 || (f1 - f0).abs() < 1e-300 {
-            break;
-        }
-        let h2 = h1 - f1 * (h1 - h0) / (f1 - f0);
-        h0 = h1;
-        f0 = f1;
-        h1 = h2;
-    }
-    set(&mut q, h1);
-    let (_, mid) = offset(&q, &mut data);
-    q[0] -= mid.x;
-    q[1] -= mid.y;
-    q[2] -= mid.z;
-    Ok(q)
 }

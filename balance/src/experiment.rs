@@ -1,99 +1,47 @@
-//! The CoM-shift experiment of Table 3 (balance.md sec. 6).
+//! The CoM-shift experiment of Table 3 (docs/balance.md, "The experiment").
 //!
-//! A position-controlled robot: at every control period the controllers of one [`Row`] turn
-//! the state into accelerations `qdd`, which are integrated by semi-implicit Euler
-//! (`qd += qdd dt`, then `q = q (+) qd dt` with the base on SE(3), [`crate::integrate_into`]).
-//! No contact physics: the wrenches are what the controllers chose.
+//! A position-controlled robot: at every control period the [`BalanceController`] of one
+//! [`Row`] turns the state into accelerations `qdd`, which are integrated by semi-implicit
+//! Euler (`qd += qdd dt`, then `q = q (+) qd dt` with the base on SE(3),
+//! [`crate::integrate_into`]). No contact physics: the wrenches are what the controllers
+//! chose. The references hold the initial soles, hands, base orientation and posture, and
+//! move the CoM along a [`ComShift`].
 //!
 //! Timing ([`StepTiming`], `std::time::Instant`, at every step):
-//! - `dynamics`: [`crate::compute_all`], the copy into [`Inputs`] and the references;
+//! - `dynamics`: [`BalanceController::update`] (dynamics, task Jacobians, stabilizer);
 //! - `fo`: FO formulate + solve; `mo`: MO formulate + solve; row 5's one QP is under `fo`
 //!   and counted as `all` (its `mo` is 0).
 //!
 //! A step allocates nothing (see the allocation test).
 
 use crate::contact::{cop, ContactModel};
+pub use crate::controllers::Row;
 use crate::controllers::{
-    ControlError, FoPinv, FoQp, Inputs, MoPinv, MoPinvGains, MoQp, NonSequential, Targets, Weights,
-    NF, NV,
+    BalanceController, ControlError, ControllerConfig, Formulation, MoPinvGains, Weights, NF,
 };
-use crate::dynamics::{compute_all, initial_posture, integrate_into, Data};
-use crate::model::{Model, ModelError};
-use crate::reference::{ComShift, Gains, Reference};
-use crate::spatial::log3;
+use crate::dynamics::integrate_into;
+use crate::model::Model;
+use crate::reference::{ComShift, Gains, References};
+use crate::spatial::{log3, Se3};
+use crate::task::{Layout, Task};
 use nalgebra::{DVector, SVector, Vector3};
 use std::time::Instant;
-
-/// The five rows of Table 3.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Row {
-    /// 1: FO pseudo-inverse, MO pseudo-inverse.
-    PinvPinv,
-    /// 2: FO QP, MO pseudo-inverse.
-    QpPinv,
-    /// 3: FO pseudo-inverse, MO QP.
-    PinvQp,
-    /// 4: FO QP, MO QP.
-    QpQp,
-    /// 5: one QP over (F, qdd).
-    NonSequential,
-}
-
-impl Row {
-    /// All rows, in the paper's order.
-    pub const ALL: [Row; 5] = [
-        Row::PinvPinv,
-        Row::QpPinv,
-        Row::PinvQp,
-        Row::QpQp,
-        Row::NonSequential,
-    ];
-
-    /// The paper's row number (1-5).
-    pub fn number(self) -> usize {
-        match self {
-            Row::PinvPinv => 1,
-            Row::QpPinv => 2,
-            Row::PinvQp => 3,
-            Row::QpQp => 4,
-            Row::NonSequential => 5,
-        }
-    }
-
-    /// `"pinv"`, `"qp"` or `"nonseq"`.
-    pub fn fo(self) -> &'static str {
-        match self {
-            Row::PinvPinv | Row::PinvQp => "pinv",
-            Row::QpPinv | Row::QpQp => "qp",
-            Row::NonSequential => "nonseq",
-        }
-    }
-
-    /// `"pinv"`, `"qp"` or `"nonseq"`.
-    pub fn mo(self) -> &'static str {
-        match self {
-            Row::PinvPinv | Row::QpPinv => "pinv",
-            Row::PinvQp | Row::QpQp => "qp",
-            Row::NonSequential => "nonseq",
-        }
-    }
-
-    /// Whether the wrenches come from a QP (with friction rows).
-    pub fn wrench_qp(self) -> bool {
-        matches!(self, Row::QpPinv | Row::QpQp | Row::NonSequential)
-    }
-}
 
 /// Everything the experiment is parameterized by.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
+    /// Cost weights.
     pub weights: Weights,
+    /// Friction and contact rows.
     pub contact: ContactModel,
+    /// Stabilizer gains.
     pub gains: Gains,
+    /// The CoM motion.
     pub motion: ComShift,
+    /// MO-pinv's damping.
     pub pinv: MoPinvGains,
-    /// Elbow bend of the initial posture [rad] (see [`experiment_posture`]).
-    pub elbow_bend: f64,
+    /// The problems' form.
+    pub formulation: Formulation,
     /// Control period [s].
     pub dt: f64,
     /// Simulated time [s].
@@ -101,25 +49,30 @@ pub struct Config {
 }
 
 impl Config {
-    /// The default weights (`W_theta = 1e-4 I`), `mu = 0.5`, 3 s at 10 ms.
-    pub fn default_for(model: &Model) -> Self {
+    /// The default weights (`W_theta = 1e-4 I`), `mu = 0.5`, the paper's 35 mm shift over
+    /// 2 s, 3 s at 10 ms, the structured formulation where the robot allows it.
+    pub fn default_for(model: &Model, task: &Task) -> Self {
         Config {
             weights: Weights::default_for_mass(model.total_mass()),
-            contact: ContactModel::new(crate::contact::DEFAULT_FRICTION, model.sole_geometry()),
+            contact: ContactModel::default(),
             gains: Gains::default(),
             motion: ComShift::default(),
             pinv: MoPinvGains::default(),
-            elbow_bend: EXPERIMENT_ELBOW_BEND,
+            formulation: if Layout::of(model, task).is_some() {
+                Formulation::Structured
+            } else {
+                Formulation::Paper
+            },
             dt: 0.01,
             duration: 3.0,
         }
     }
 
     /// The paper's weights as printed (`W_theta = I`).
-    pub fn paper_for(model: &Model) -> Self {
+    pub fn paper_for(model: &Model, task: &Task) -> Self {
         Config {
             weights: Weights::paper_for_mass(model.total_mass()),
-            ..Self::default_for(model)
+            ..Self::default_for(model, task)
         }
     }
 
@@ -127,75 +80,41 @@ impl Config {
     pub fn steps(&self) -> usize {
         (self.duration / self.dt).round() as usize
     }
-}
 
-/// Elbow bend of the experiment's initial posture [rad].
-///
-/// The hands hold their initial world positions while the CoM (and with it the shoulders)
-/// moves 35 mm sideways. With the model's default posture (elbows bent 0.5 rad) the hands are
-/// at 97 % of the arms' reach and the shift takes them out of reach: the QP rows, whose hand
-/// rows are hard, drive the elbows through the straight-arm singularity. At 1.2 rad the
-/// shifted shoulder-hand distance stays at about 90 % of the reach.
-pub const EXPERIMENT_ELBOW_BEND: f64 = 1.2;
-
-/// [`initial_posture`] with the elbows bent by `elbow_bend` instead, the hip and ankle pitch
-/// corrected (soles flat, upright base) so that the CoM is again above the midpoint of the sole
-/// centres, and the base placed so that the soles lie on z = 0 with their midpoint at the
-/// origin.
-pub fn experiment_posture(model: &Model, elbow_bend: f64) -> Result<DVector<f64>, ModelError> {
-    let mut q = initial_posture(model)?;
-    let idx = |n: &str| model.joint_index(n);
-    let elbows = [idx("r_elbow_pitch").ok(), idx("l_elbow_pitch").ok()];
-    let hips = [idx("r_hip_pitch")?, idx("l_hip_pitch")?];
-    let ankles = [idx("r_ankle_pitch")?, idx("l_ankle_pitch")?];
-    for e in elbows.into_iter().flatten() {
-        q[7 + e] = -elbow_bend;
-    }
-    let mut data = Data::new(model);
-    let qd = DVector::zeros(model.nv());
-    // Offset of the CoM from the soles' midpoint (x) for a hip-pitch change d; the ankles
-    // compensate so that the soles stay flat.
-    let mut offset = |q: &mut DVector<f64>, d: f64| -> (f64, Vector3<f64>) {
-        for k in 0..2 {
-            q[7 + hips[k]] += d;
-            q[7 + ankles[k]] -= d;
+    /// The controller configuration for `row`.
+    pub fn controller(&self, row: Row) -> ControllerConfig {
+        ControllerConfig {
+            row,
+            weights: self.weights,
+            contact: self.contact,
+            gains: self.gains,
+            pinv: self.pinv,
+            formulation: self.formulation,
         }
-        compute_all(model, &mut data, q, &qd);
-        let mid = (data.sole_placement(0).translation + data.sole_placement(1).translation) * 0.5;
-        (data.com().x - mid.x, mid)
-    };
-    let (mut f0, _) = offset(&mut q, 0.0);
-    let mut step = 0.01;
-    for _ in 0..30 {
-        let (f1, _) = offset(&mut q, step);
-        if f1.abs() < 1e-13 || (f1 - f0).abs() < 1e-300 {
-            break;
-        }
-        let next = -f1 * step / (f1 - f0);
-        f0 = f1;
-        step = next;
     }
-    let (_, mid) = offset(&mut q, 0.0);
-    q[0] -= mid.x;
-    q[1] -= mid.y;
-    q[2] -= mid.z;
-    Ok(q)
 }
 
 /// Time of one step's parts [ns].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepTiming {
+    /// Dynamics, task Jacobians and stabilizer.
     pub dynamics_ns: u64,
+    /// FO (row 5: the one QP).
     pub fo_ns: u64,
+    /// MO.
     pub mo_ns: u64,
 }
 
 /// What one step did, measured outside the timed parts.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepRecord {
+    /// Time at the start of the step.
     pub t: f64,
+    /// The parts' times.
     pub timing: StepTiming,
+    /// The CoM.
     pub com: Vector3<f64>,
+    /// The CoM reference.
     pub com_ref: Vector3<f64>,
     /// The wrenches `[F_R; F_L]` (sole frames).
     pub wrench: SVector<f64, NF>,
@@ -207,173 +126,148 @@ pub struct StepRecord {
     pub momentum_residual: f64,
     /// Worst friction-pyramid violation of the two feet [N].
     pub friction_violation: f64,
-    /// Largest sole displacement from its initial placement [m] and rotation [rad].
+    /// Largest sole displacement from its initial placement [m].
     pub foot_drift: f64,
+    /// Largest sole rotation from its initial placement [rad].
     pub foot_rotation_drift: f64,
-    /// QP iterations (FO + MO, or the one QP).
+    /// QP iterations of FO (or the one QP).
     pub fo_iterations: usize,
+    /// QP iterations of MO.
     pub mo_iterations: usize,
 }
 
-/// The robot, its state and all five controllers (each row uses two of them, or the one).
+/// The robot, its state, the references and the controller of one row.
 pub struct Simulation {
-    pub model: Model,
+    /// The configuration.
     pub config: Config,
-    pub data: Data,
+    /// The row's controller.
+    pub controller: BalanceController,
+    /// The configuration.
     pub q: DVector<f64>,
+    /// The velocity.
     pub qd: DVector<f64>,
-    qdd: DVector<f64>,
+    qd_next: DVector<f64>,
     dq: DVector<f64>,
     q_next: DVector<f64>,
+    /// Time [s].
     pub t: f64,
-    pub inputs: Inputs,
-    pub targets: Targets,
-    pub reference: Reference,
-    pub fo_qp: FoQp<8>,
-    pub fo_pinv: FoPinv,
-    pub mo_qp: MoQp,
-    pub mo_pinv: MoPinv,
-    pub nonseq: NonSequential<8>,
-    /// The last step's wrenches and accelerations.
-    pub wrench: SVector<f64, NF>,
-    pub accel: SVector<f64, NV>,
+    /// The references of the current step (the CoM part follows [`Config::motion`]).
+    pub references: References,
+    /// The CoM motion (starts at the initial CoM).
+    pub motion: ComShift,
+    com0: Vector3<f64>,
+    feet0: [Se3; 2],
 }
 
 impl Simulation {
-    /// The robot at [`initial_posture`], at rest, `t = 0`.
-    pub fn new(model: &Model, config: Config) -> Result<Box<Simulation>, ModelError> {
-        let q = experiment_posture(model, config.elbow_bend)?;
-        let qd = DVector::zeros(model.nv());
-        let mut data = Data::new(model);
-        compute_all(model, &mut data, &q, &qd);
-        let mut inputs = Inputs::for_model(model);
-        inputs.fill(&data, &q, &qd);
-        let g = model.gravity().norm();
-        let reference = Reference::new(&data, &inputs, config.gains, config.motion, g);
-        let w = config.weights;
-        Ok(Box::new(Simulation {
-            model: model.clone(),
+    /// The robot at `q0`, at rest, `t = 0`, controlled by `row`.
+    pub fn new(
+        model: &Model,
+        task: &Task,
+        q0: &DVector<f64>,
+        config: Config,
+        row: Row,
+    ) -> Result<Simulation, ControlError> {
+        let mut controller = BalanceController::new(model, task, config.controller(row))?;
+        let references = controller.hold(q0)?;
+        let com0 = references.com;
+        let feet0 = references.feet;
+        let nv = model.nv();
+        Ok(Simulation {
             config,
-            qdd: DVector::zeros(model.nv()),
-            dq: DVector::zeros(model.nv()),
-            q_next: q.clone(),
-            q,
-            qd,
-            data,
+            controller,
+            q: q0.clone(),
+            qd: DVector::zeros(nv),
+            qd_next: DVector::zeros(nv),
+            dq: DVector::zeros(nv),
+            q_next: q0.clone(),
             t: 0.0,
-            inputs,
-            targets: Targets::default(),
-            reference,
-            fo_qp: FoQp::new(w, &config.contact),
-            fo_pinv: FoPinv::new(config.contact.sole.half_width),
-            mo_qp: MoQp::new(w),
-            mo_pinv: MoPinv::new(config.pinv),
-            nonseq: NonSequential::new(w, &config.contact),
-            wrench: SVector::zeros(),
-            accel: SVector::zeros(),
-        }))
+            references,
+            motion: config.motion,
+            com0,
+            feet0,
+        })
     }
 
-    /// One control step of `row`: dynamics, references, FO, MO (each timed), the metrics of
-    /// the step, then integration to `t + dt`. Allocates nothing.
-    pub fn step(&mut self, row: Row) -> Result<StepRecord, ControlError> {
-        let (timing, fo_it, mo_it) = self.control(row)?;
-        let record = self.observe(timing, fo_it, mo_it);
+    /// One control step: the references at `t`, the controller (each part timed), the
+    /// metrics of the step, then integration to `t + dt`. Allocates nothing.
+    pub fn step(&mut self) -> Result<StepRecord, ControlError> {
+        let timing = self.control()?;
+        let record = self.observe(timing);
         // Semi-implicit Euler.
         let dt = self.config.dt;
-        for i in 0..NV {
-            self.qdd[i] = self.accel[i];
-        }
-        self.qd.axpy(dt, &self.qdd, 1.0);
+        self.qd_next.copy_from(&self.qd);
+        self.qd_next.axpy(dt, self.controller.qdd(), 1.0);
+        std::mem::swap(&mut self.qd, &mut self.qd_next);
         self.dq.copy_from(&self.qd);
         self.dq *= dt;
-        integrate_into(&self.model, &self.q, &self.dq, &mut self.q_next);
+        integrate_into(self.controller.model(), &self.q, &self.dq, &mut self.q_next);
         std::mem::swap(&mut self.q, &mut self.q_next);
         self.t += dt;
         Ok(record)
     }
 
-    /// The controller part of a step at the current state, without integration: dynamics and
-    /// references, FO, MO; the wrenches and accelerations are then in [`Simulation::wrench`]
-    /// and [`Simulation::accel`]. Returns the timing and the FO and MO QP iterations.
-    pub fn control(&mut self, row: Row) -> Result<(StepTiming, usize, usize), ControlError> {
+    /// The controller part of a step at the current state, without integration; the
+    /// wrenches and accelerations are then in the controller. Returns the timing.
+    pub fn control(&mut self) -> Result<StepTiming, ControlError> {
+        let (c, cd, cdd) = self.motion.at(&self.com0, self.t);
+        self.references.com = c;
+        self.references.com_velocity = cd;
+        self.references.com_acceleration = cdd;
         let t0 = Instant::now();
-        compute_all(&self.model, &mut self.data, &self.q, &self.qd);
-        self.inputs.fill(&self.data, &self.q, &self.qd);
-        self.reference
-            .update(self.t, &self.data, &self.inputs, &mut self.targets);
+        self.controller
+            .update(&self.q, &self.qd, &self.references)?;
         let t1 = Instant::now();
-        let (inp, tgt) = (&self.inputs, &self.targets);
-        let (mut fo_it, mut mo_it) = (0, 0);
-        match row {
-            Row::PinvPinv | Row::PinvQp => {
-                self.fo_pinv.solve(inp, tgt)?;
-                self.wrench = *self.fo_pinv.wrench();
-            }
-            Row::QpPinv | Row::QpQp => {
-                self.fo_qp.solve(inp, tgt)?;
-                self.wrench = *self.fo_qp.wrench();
-                fo_it = self.fo_qp.iterations();
-            }
-            Row::NonSequential => {
-                self.nonseq.solve(inp, tgt)?;
-                self.wrench = *self.nonseq.wrench();
-                self.accel = *self.nonseq.qdd();
-                fo_it = self.nonseq.iterations();
-            }
-        }
+        self.controller.solve_forces()?;
         let t2 = Instant::now();
-        match row {
-            Row::PinvPinv | Row::QpPinv => {
-                self.mo_pinv.solve(inp, tgt, &self.wrench)?;
-                self.accel = *self.mo_pinv.qdd();
-            }
-            Row::PinvQp | Row::QpQp => {
-                self.mo_qp.solve(inp, tgt, &self.wrench)?;
-                self.accel = *self.mo_qp.qdd();
-                mo_it = self.mo_qp.iterations();
-            }
-            Row::NonSequential => {}
-        }
+        self.controller.solve_motion()?;
         let t3 = Instant::now();
-        let timing = StepTiming {
+        Ok(StepTiming {
             dynamics_ns: (t1 - t0).as_nanos() as u64,
             fo_ns: (t2 - t1).as_nanos() as u64,
             mo_ns: (t3 - t2).as_nanos() as u64,
-        };
-        Ok((timing, fo_it, mo_it))
+        })
     }
 
-    fn observe(
-        &self,
-        timing: StepTiming,
-        fo_iterations: usize,
-        mo_iterations: usize,
-    ) -> StepRecord {
-        let inp = &self.inputs;
-        let pf = inp.p_c * self.wrench;
-        let wrench_residual = (pf - self.targets.wrench).amax();
-        let momentum_residual = (inp.a_b * self.accel + inp.c_b + inp.g_b - pf).amax();
+    fn observe(&self, timing: StepTiming) -> StepRecord {
+        let ctl = &self.controller;
+        let inp = ctl.inputs();
+        let wrench = *ctl.wrench();
+        let pf = inp.p_c * wrench;
+        let wrench_residual = (pf - ctl.targets().wrench).amax();
+        let qdd = ctl.qdd();
+        let mut ab_qdd = nalgebra::Vector6::zeros();
+        for c in 0..qdd.len() {
+            ab_qdd += inp.a_b.fixed_view::<6, 1>(0, c) * qdd[c];
+        }
+        let momentum_residual = (ab_qdd + inp.c_b + inp.g_b - pf).amax();
+        let contact = &ctl.config().contact;
         let mut friction_violation: f64 = 0.0;
         let mut cops = [[f64::NAN; 2]; 2];
         let (mut drift, mut rot_drift): (f64, f64) = (0.0, 0.0);
         for k in 0..2 {
-            let f = &self.wrench.as_slice()[6 * k..6 * k + 6];
-            friction_violation = friction_violation.max(self.config.contact.pyramid_violation(f));
+            let f = &wrench.as_slice()[6 * k..6 * k + 6];
+            friction_violation = friction_violation.max(contact.pyramid_violation(f));
             if let Some((x, y)) = cop(f) {
                 cops[k] = [x, y];
             }
-            let s = self.data.sole_placement(k);
-            let s0 = &self.reference.feet0()[k];
+            let s = &inp.feet[k];
+            let s0 = &self.feet0[k];
             drift = drift.max((s.translation - s0.translation).norm());
             rot_drift = rot_drift.max(log3(&(s0.rotation.transpose() * s.rotation)).norm());
         }
+        let mut its = ctl.qps().map(|q| q.iterations());
+        let (fo_iterations, mo_iterations) = match ctl.config().row {
+            Row::PinvQp => (0, its.next().unwrap_or(0)),
+            _ => (its.next().unwrap_or(0), its.next().unwrap_or(0)),
+        };
+        let last = &ctl.stabilizer().last;
         StepRecord {
             t: self.t,
             timing,
-            com: self.reference.last.com,
-            com_ref: self.reference.last.com_ref,
-            wrench: self.wrench,
+            com: last.com,
+            com_ref: last.com_ref,
+            wrench,
             cop: cops,
             wrench_residual,
             momentum_residual,
@@ -387,8 +281,16 @@ impl Simulation {
 
     /// The CoM of the current state (runs the kinematics).
     pub fn com_now(&mut self) -> Vector3<f64> {
-        compute_all(&self.model, &mut self.data, &self.q, &self.qd);
-        self.data.com()
+        let q = self.q.clone();
+        match self.controller.hold(&q) {
+            Ok(r) => r.com,
+            Err(_) => Vector3::repeat(f64::NAN),
+        }
+    }
+
+    /// The final CoM target.
+    pub fn com_target(&self) -> Vector3<f64> {
+        self.com0 + self.motion.shift
     }
 }
 
@@ -429,7 +331,7 @@ pub struct RowTiming {
     pub dynamics: Stats,
 }
 
-/// The task metrics of a row (balance.md sec. 5 and 7).
+/// The task metrics of a row (docs/balance.md, "The experiment").
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Metrics {
     pub com_error_final_m: f64,
@@ -484,6 +386,8 @@ impl std::error::Error for RunError {}
 /// controllers still hold that step's problem).
 pub fn run_row_with(
     model: &Model,
+    task: &Task,
+    q0: &DVector<f64>,
     config: &Config,
     row: Row,
     runs: usize,
@@ -500,10 +404,14 @@ pub fn run_row_with(
     let mut final_com = Vector3::zeros();
     let mut com_target = Vector3::zeros();
     for run in 0..runs {
-        let mut sim = Simulation::new(model, *config).expect("the model has the humanoid's joints");
+        let mut sim = Simulation::new(model, task, q0, *config, row).map_err(|error| RunError {
+            row,
+            t: 0.0,
+            error,
+        })?;
         for _ in 0..steps {
             let t = sim.t;
-            let rec = sim.step(row).map_err(|error| RunError { row, t, error })?;
+            let rec = sim.step().map_err(|error| RunError { row, t, error })?;
             let tm = rec.timing;
             fo.push(tm.fo_ns);
             mo.push(tm.mo_ns);
@@ -517,7 +425,7 @@ pub fn run_row_with(
         if run == 0 {
             final_com = sim.com_now();
             final_q = sim.q.clone();
-            com_target = sim.reference.com_target();
+            com_target = sim.com_target();
         }
     }
     let mut metrics = Metrics {
@@ -526,7 +434,7 @@ pub fn run_row_with(
     };
     for r in &records {
         let m = &mut metrics;
-        if r.t >= 2.5 - 1e-9 {
+        if r.t >= config.duration - 0.5 - 1e-9 {
             m.com_error_max_after_2_5s_m = m
                 .com_error_max_after_2_5s_m
                 .max((r.com - com_target).norm());
@@ -574,9 +482,11 @@ pub fn run_row_with(
 /// [`run_row_with`] without a per-step hook.
 pub fn run_row(
     model: &Model,
+    task: &Task,
+    q0: &DVector<f64>,
     config: &Config,
     row: Row,
     runs: usize,
 ) -> Result<RowResult, RunError> {
-    run_row_with(model, config, row, runs, &mut |_, _| {})
+    run_row_with(model, task, q0, config, row, runs, &mut |_, _| {})
 }

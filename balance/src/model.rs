@@ -7,22 +7,27 @@
 //! `prismatic`, `planar`, `floating` and `spherical` joints are refused with
 //! [`ModelError::UnsupportedJoint`].
 //!
+//! The model is the robot's physics only. Which frames are the feet and the hands, and the
+//! soles' rectangle, are task choices: see [`crate::task::Task`].
+//!
 //! # Coordinates
 //!
 //! - `q` (length [`Model::nq`] = 7 + n): base position in world, base orientation as a unit
 //!   quaternion `[x, y, z, w]`, then the n joint angles in the order of [`Model::joint_names`].
 //! - `qd` (length [`Model::nv`] = 6 + n): the base twist in the **base frame**, linear first
 //!   (`v_B`, `omega_B`), then the joint rates. This is Pinocchio's free-flyer convention.
+//! - [`Model::idx_v`] / [`Model::idx_q`] give, per body, where its joint's coordinates start
+//!   (Pinocchio's `idx_v` / `idx_q`): body 0 (the base) owns `qd[0..6]` and `q[0..7]`.
 //!
 //! Joints are numbered depth first from the root, children in the order their joints appear
-//! in the file (Pinocchio's order); a body's parent always has a smaller index.
+//! in the file (Pinocchio's order); a body's parent always has a smaller index and each
+//! subtree's bodies are contiguous.
 //!
 //! # Inertials
 //!
-//! The root link and every link moved by a revolute joint must carry an `<inertial>` — either
-//! its own or one on a link welded to it by fixed joints — otherwise loading fails with
-//! [`ModelError::MissingInertial`]. Links on fixed joints without `<inertial>` are massless
-//! frames (the sole and hand points of the shipped model are such frames).
+//! A link without `<inertial>` has zero mass, as in Pinocchio. A model whose mass matrix is
+//! then singular (a joint that moves no mass) is refused with
+//! [`ModelError::SingularMassMatrix`], naming the joint.
 //!
 //! ```
 //! use balance::Model;
@@ -33,6 +38,8 @@
 //! let sole = model.frame_id("r_sole").unwrap();
 //! assert_eq!(model.frame(sole).name(), "r_sole");
 //! assert!(model.frame_id("no_such_frame").is_err());
+//! // The first joint (r_hip_yaw) moves body 1, whose velocity coordinate is qd[6].
+//! assert_eq!(model.idx_v(1), 6);
 //! ```
 
 use crate::spatial::{rpy, CentralInertia, Inertia, Se3};
@@ -49,6 +56,7 @@ pub const STANDARD_GRAVITY: f64 = 9.81;
 
 /// Why a URDF could not be turned into a [`Model`], or a name could not be found in it.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum ModelError {
     /// The text is not well-formed XML (the parser's message, with line and column).
     Xml(String),
@@ -113,10 +121,11 @@ pub enum ModelError {
     Loop(String),
     /// The file has no links.
     NoLinks,
-    /// A moving body (root or child of a revolute joint) has no `<inertial>`.
-    MissingInertial {
-        /// The link.
-        link: String,
+    /// The mass matrix is singular: this joint moves no mass (for example a chain of links
+    /// without `<inertial>` at the end of the tree).
+    SingularMassMatrix {
+        /// The joint (or `"floating base"`) whose pivot vanished.
+        joint: String,
     },
     /// An `<inertial>` is physically impossible (negative mass, inertia not positive
     /// semi-definite, not finite).
@@ -130,6 +139,15 @@ pub enum ModelError {
     InvalidAxis {
         /// The joint.
         joint: String,
+    },
+    /// A `<limit>` with `lower > upper`.
+    InvalidLimits {
+        /// The joint.
+        joint: String,
+        /// Its lower limit.
+        lower: f64,
+        /// Its upper limit.
+        upper: f64,
     },
     /// No frame (link) of this name.
     UnknownFrame(String),
@@ -181,9 +199,9 @@ impl fmt::Display for ModelError {
                 "the joints form a closed loop through link {link:?}; the URDF must be a tree"
             ),
             ModelError::NoLinks => write!(f, "the URDF has no links"),
-            ModelError::MissingInertial { link } => write!(
+            ModelError::SingularMassMatrix { joint } => write!(
                 f,
-                "link {link:?} moves (it is the floating base or the child of a revolute joint) but neither it nor a link welded to it has an <inertial>"
+                "the mass matrix is singular: {joint} moves no mass (links without <inertial> have zero mass; give the links it moves an <inertial>)"
             ),
             ModelError::InvalidInertial { link, reason } => {
                 write!(f, "link {link:?} has an invalid <inertial>: {reason}")
@@ -191,6 +209,14 @@ impl fmt::Display for ModelError {
             ModelError::InvalidAxis { joint } => {
                 write!(f, "joint {joint:?} has a zero or non-finite axis")
             }
+            ModelError::InvalidLimits {
+                joint,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "joint {joint:?} has lower limit {lower} above its upper limit {upper}"
+            ),
             ModelError::UnknownFrame(name) => write!(f, "no frame (link) named {name:?} in the model"),
             ModelError::UnknownJoint(name) => {
                 write!(f, "no revolute joint named {name:?} in the model")
@@ -212,6 +238,7 @@ pub struct Body {
     parent: Option<usize>,
     placement: Se3,
     axis: Vector3<f64>,
+    limits: Option<(f64, f64)>,
     inertia: Inertia,
     central: CentralInertia,
     /// `Some((k, sign))` when the joint placement has no rotation and the axis is `sign e_k`:
@@ -243,6 +270,11 @@ impl Body {
     /// Unit joint axis in the body (= joint) frame; zero for the floating base.
     pub fn axis(&self) -> &Vector3<f64> {
         &self.axis
+    }
+    /// The joint's position limits `(lower, upper)` from its `<limit>` (`None` for a
+    /// continuous joint, a revolute joint without `<limit>`, and the base).
+    pub fn limits(&self) -> Option<(f64, f64)> {
+        self.limits
     }
     /// The body's inertia about its own origin, in its own axes, including welded links.
     pub fn inertia(&self) -> &Inertia {
@@ -278,51 +310,34 @@ impl Frame {
     }
 }
 
-/// The rectangular sole of a foot, centred on the sole frame, edges along its x and y axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SoleGeometry {
-    /// Half length along the sole frame's x axis (forward) (m).
-    pub half_length: f64,
-    /// Half width along the sole frame's y axis (m).
-    pub half_width: f64,
-}
-
-impl Default for SoleGeometry {
-    /// The shipped humanoid's 0.10 m x 0.06 m sole.
-    fn default() -> Self {
-        Self {
-            half_length: 0.05,
-            half_width: 0.03,
-        }
-    }
-}
-
 /// The robot: an immutable tree of rigid bodies, joint axes, placements, inertias and named
-/// frames, plus which frames are the feet (soles) and hands. See the [module docs](self).
+/// frames. See the [module docs](self).
 #[derive(Clone, Debug)]
 pub struct Model {
     name: String,
     bodies: Vec<Body>,
     joint_names: Vec<String>,
+    idx_v: Vec<usize>,
+    idx_q: Vec<usize>,
     frames: Vec<Frame>,
     frame_index: HashMap<String, usize>,
-    feet: Vec<FrameId>,
-    hands: Vec<FrameId>,
-    sole: SoleGeometry,
     gravity: Vector3<f64>,
     total_mass: f64,
 }
 
-/// Default foot (sole) frame names.
-pub const DEFAULT_FEET: [&str; 2] = ["r_sole", "l_sole"];
-/// Default hand-point frame names.
-pub const DEFAULT_HANDS: [&str; 2] = ["r_hand", "l_hand"];
+// ---------------------------------------------------------------------------------------
+// Loading, in three stages: `parse` (XML -> links and joints, each checked on its own),
+// `tree` (the link graph -> a root and a depth-first order), `number` (bodies, frames and
+// coordinate indices in that order).
+// ---------------------------------------------------------------------------------------
 
+/// A `<link>`: its name and `(mass, inertial frame, inertia about the CoM)`.
 struct RawLink {
     name: String,
     inertial: Option<(f64, Se3, Matrix3<f64>)>,
 }
 
+/// A `<joint>`, its links as indices into the link list.
 struct RawJoint {
     name: String,
     moving: bool,
@@ -330,6 +345,21 @@ struct RawJoint {
     child: usize,
     origin: Se3,
     axis: Vector3<f64>,
+    limits: Option<(f64, f64)>,
+}
+
+/// What the XML says, before any tree is built.
+struct RawRobot {
+    name: String,
+    links: Vec<RawLink>,
+    joints: Vec<RawJoint>,
+}
+
+/// The link graph as a rooted tree: the links in depth-first order (children in the order
+/// their joints appear in the file, Pinocchio's order) and each link's parent joint.
+struct Tree {
+    order: Vec<usize>,
+    parent_joint: Vec<Option<usize>>,
 }
 
 fn numbers<const N: usize>(
@@ -444,6 +474,320 @@ fn parse_inertial(
     Ok(Some((mass, placement, i)))
 }
 
+/// Stage 1: the XML's links and joints, each checked on its own.
+fn parse(text: &str) -> Result<RawRobot, ModelError> {
+    let doc = roxmltree::Document::parse(text).map_err(|e| ModelError::Xml(e.to_string()))?;
+    let robot = doc.root_element();
+    if robot.tag_name().name() != "robot" {
+        return Err(ModelError::NotARobot(robot.tag_name().name().to_string()));
+    }
+    let name = robot.attribute("name").unwrap_or("").to_string();
+    let elements = |tag: &'static str| {
+        robot
+            .children()
+            .filter(move |c| c.is_element() && c.tag_name().name() == tag)
+    };
+
+    let mut links: Vec<RawLink> = Vec::new();
+    let mut link_index: HashMap<String, usize> = HashMap::new();
+    for node in elements("link") {
+        let name = name_of(node, "link")?;
+        let inertial = parse_inertial(node, &name)?;
+        if link_index.insert(name.clone(), links.len()).is_some() {
+            return Err(ModelError::DuplicateName {
+                element: "link",
+                name,
+            });
+        }
+        links.push(RawLink { name, inertial });
+    }
+    if links.is_empty() {
+        return Err(ModelError::NoLinks);
+    }
+
+    let mut joints: Vec<RawJoint> = Vec::new();
+    let mut joint_names: HashMap<String, ()> = HashMap::new();
+    for node in elements("joint") {
+        let joint = parse_joint(node, &link_index)?;
+        if joint_names.insert(joint.name.clone(), ()).is_some() {
+            return Err(ModelError::DuplicateName {
+                element: "joint",
+                name: joint.name,
+            });
+        }
+        if joint.parent == joint.child {
+            return Err(ModelError::Loop(links[joint.parent].name.clone()));
+        }
+        joints.push(joint);
+    }
+    Ok(RawRobot {
+        name,
+        links,
+        joints,
+    })
+}
+
+fn parse_joint(
+    node: roxmltree::Node<'_, '_>,
+    link_index: &HashMap<String, usize>,
+) -> Result<RawJoint, ModelError> {
+    let name = name_of(node, "joint")?;
+    let ctx = || format!("joint {name:?}");
+    let kind = node.attribute("type").ok_or_else(|| ModelError::Missing {
+        context: ctx(),
+        what: "attribute \"type\"".to_string(),
+    })?;
+    let (moving, limited) = match kind {
+        "revolute" => (true, true),
+        "continuous" => (true, false),
+        "fixed" => (false, false),
+        other => {
+            return Err(ModelError::UnsupportedJoint {
+                joint: name,
+                kind: other.to_string(),
+            })
+        }
+    };
+    let link_ref = |tag: &str| -> Result<usize, ModelError> {
+        let n = child(node, tag).ok_or_else(|| ModelError::Missing {
+            context: ctx(),
+            what: format!("<{tag}>"),
+        })?;
+        let l = n.attribute("link").ok_or_else(|| ModelError::Missing {
+            context: ctx(),
+            what: format!("attribute \"link\" on <{tag}>"),
+        })?;
+        link_index
+            .get(l)
+            .copied()
+            .ok_or_else(|| ModelError::UnknownLink {
+                joint: name.clone(),
+                link: l.to_string(),
+            })
+    };
+    let parent = link_ref("parent")?;
+    let child_link = link_ref("child")?;
+    let origin = origin(node, &ctx)?;
+    let axis = if moving {
+        let a = match child(node, "axis") {
+            Some(a) => Vector3::from(numbers::<3>(a, "xyz", &ctx, Some([1.0, 0.0, 0.0]))?),
+            None => Vector3::x(),
+        };
+        let n = a.norm();
+        if n < 1e-9 || !n.is_finite() {
+            return Err(ModelError::InvalidAxis { joint: name });
+        }
+        a / n
+    } else {
+        Vector3::zeros()
+    };
+    let limits = match (limited, child(node, "limit")) {
+        (true, Some(l)) => {
+            let lower = numbers::<1>(l, "lower", &ctx, Some([f64::NEG_INFINITY]));
+            let upper = numbers::<1>(l, "upper", &ctx, Some([f64::INFINITY]));
+            let ([lower], [upper]) = (lower?, upper?);
+            if lower > upper {
+                return Err(ModelError::InvalidLimits {
+                    joint: name,
+                    lower,
+                    upper,
+                });
+            }
+            Some((lower, upper))
+        }
+        _ => None,
+    };
+    Ok(RawJoint {
+        name,
+        moving,
+        parent,
+        child: child_link,
+        origin,
+        axis,
+        limits,
+    })
+}
+
+/// Stage 2: one root, every link reached once, in depth-first order.
+fn tree(raw: &RawRobot) -> Result<Tree, ModelError> {
+    let n = raw.links.len();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; n];
+    for (j, joint) in raw.joints.iter().enumerate() {
+        if let Some(first) = parent_joint[joint.child] {
+            return Err(ModelError::MultipleParents {
+                link: raw.links[joint.child].name.clone(),
+                first: raw.joints[first].name.clone(),
+                second: joint.name.clone(),
+            });
+        }
+        parent_joint[joint.child] = Some(j);
+    }
+    let roots: Vec<usize> = (0..n).filter(|&l| parent_joint[l].is_none()).collect();
+    if roots.len() > 1 {
+        return Err(ModelError::MultipleRoots(
+            roots.iter().map(|&l| raw.links[l].name.clone()).collect(),
+        ));
+    }
+    let Some(&root) = roots.first() else {
+        // Every link has a parent: there is a loop.
+        return Err(ModelError::Loop(raw.links[0].name.clone()));
+    };
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for joint in &raw.joints {
+        children[joint.parent].push(joint.child);
+    }
+    // Explicit stack; children pushed in reverse so that the first in the file is visited
+    // first and each subtree is visited whole (preorder).
+    let mut order = Vec::with_capacity(n);
+    let mut seen = vec![false; n];
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        seen[l] = true;
+        order.push(l);
+        stack.extend(children[l].iter().rev());
+    }
+    if let Some(l) = (0..n).find(|&l| !seen[l]) {
+        return Err(ModelError::Loop(raw.links[l].name.clone()));
+    }
+    Ok(Tree {
+        order,
+        parent_joint,
+    })
+}
+
+/// Stage 3: bodies (numbered in the tree's depth-first order, so parent < child and
+/// subtrees are contiguous), welded inertias, frames and coordinate indices.
+fn number(raw: RawRobot, tree: &Tree) -> Model {
+    // For each link: the body it belongs to and its placement in that body's frame.
+    let mut link_body: Vec<(usize, Se3)> = vec![(0, Se3::identity()); raw.links.len()];
+    let mut bodies: Vec<Body> = Vec::new();
+    let mut joint_names = Vec::new();
+    let mut frames = Vec::new();
+    for &l in &tree.order {
+        let (body, in_body) = match tree.parent_joint[l] {
+            None => {
+                bodies.push(Body::new(&raw.links[l].name, None, Se3::identity(), None));
+                (0, Se3::identity())
+            }
+            Some(j) => {
+                let joint = &raw.joints[j];
+                let (parent_body, parent_in_body) = link_body[joint.parent];
+                let placement = parent_in_body.compose(&joint.origin);
+                if joint.moving {
+                    let mut b = Body::new(
+                        &raw.links[l].name,
+                        Some(parent_body),
+                        placement,
+                        joint.limits,
+                    );
+                    b.axis = joint.axis;
+                    bodies.push(b);
+                    joint_names.push(joint.name.clone());
+                    (bodies.len() - 1, Se3::identity())
+                } else {
+                    (parent_body, placement)
+                }
+            }
+        };
+        link_body[l] = (body, in_body);
+        frames.push(Frame {
+            name: raw.links[l].name.clone(),
+            body,
+            placement: in_body,
+            identity: in_body == Se3::identity(),
+        });
+        if let Some((mass, com_frame, i_com)) = &raw.links[l].inertial {
+            let p = in_body.compose(com_frame);
+            let i_body = p.rotation * i_com * p.rotation.transpose();
+            bodies[body].inertia += Inertia::from_com(*mass, p.translation, i_body);
+        }
+    }
+    for body in bodies.iter_mut() {
+        body.central = CentralInertia::from_inertia(&body.inertia);
+        if body.parent.is_some() && body.placement.rotation == Matrix3::identity() {
+            let a = body.axis;
+            body.fast_axis = (0..3).find_map(|k| {
+                let others = (0..3).filter(|&i| i != k).all(|i| a[i] == 0.0);
+                (others && a[k].abs() == 1.0).then_some((k, a[k]))
+            });
+        }
+    }
+    // One coordinate per revolute joint, in body order; the base has 7 (q) and 6 (qd).
+    let idx_v = (0..bodies.len())
+        .map(|b| if b == 0 { 0 } else { 5 + b })
+        .collect();
+    let idx_q = (0..bodies.len())
+        .map(|b| if b == 0 { 0 } else { 6 + b })
+        .collect();
+    let frame_index = frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| (f.name.clone(), i))
+        .collect();
+    let total_mass = bodies.iter().map(|b| b.inertia.mass).sum();
+    Model {
+        name: raw.name,
+        bodies,
+        joint_names,
+        idx_v,
+        idx_q,
+        frames,
+        frame_index,
+        gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+        total_mass,
+    }
+}
+
+impl Body {
+    fn new(name: &str, parent: Option<usize>, placement: Se3, limits: Option<(f64, f64)>) -> Body {
+        Body {
+            name: name.to_string(),
+            parent,
+            placement,
+            axis: Vector3::zeros(),
+            limits,
+            inertia: Inertia::zero(),
+            central: CentralInertia::default(),
+            fast_axis: None,
+        }
+    }
+}
+
+/// Refuses a model whose mass matrix is singular at the neutral configuration (a joint, or
+/// the base, that moves no mass): the Cholesky pivot of its coordinate vanishes. Massless
+/// links are fine otherwise.
+fn check_mass_matrix(model: &Model) -> Result<(), ModelError> {
+    let mut data = crate::dynamics::Data::new(model);
+    let m = crate::dynamics::crba(model, &mut data, &model.neutral()).clone();
+    let nv = model.nv();
+    let scale = (0..nv).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
+    let mut l = m;
+    for k in 0..nv {
+        let mut d = l[(k, k)];
+        for p in 0..k {
+            d -= l[(k, p)] * l[(k, p)];
+        }
+        if !(d > 1e-12 * scale) {
+            let joint = if k < 6 {
+                "the floating base".to_string()
+            } else {
+                format!("joint {:?}", model.joint_names[k - 6])
+            };
+            return Err(ModelError::SingularMassMatrix { joint });
+        }
+        let d = d.sqrt();
+        l[(k, k)] = d;
+        for i in k + 1..nv {
+            let mut s = l[(i, k)];
+            for p in 0..k {
+                s -= l[(i, p)] * l[(k, p)];
+            }
+            l[(i, k)] = s / d;
+        }
+    }
+    Ok(())
+}
+
 impl Model {
     /// The shipped 0.50 m, 6.0 kg, 20-joint humanoid (`balance/models/humanoid.urdf`).
     pub fn humanoid() -> Model {
@@ -460,323 +804,13 @@ impl Model {
         Model::from_urdf_str(&text)
     }
 
-    /// Builds a model from URDF text. The root link is the floating base. Feet default to
-    /// the frames `r_sole`, `l_sole` and hands to `r_hand`, `l_hand` when the URDF has them
-    /// (otherwise none); change them with [`Model::with_end_effectors`].
+    /// Builds a model from URDF text. The root link is the floating base.
     pub fn from_urdf_str(text: &str) -> Result<Model, ModelError> {
-        let doc = roxmltree::Document::parse(text).map_err(|e| ModelError::Xml(e.to_string()))?;
-        let robot = doc.root_element();
-        if robot.tag_name().name() != "robot" {
-            return Err(ModelError::NotARobot(robot.tag_name().name().to_string()));
-        }
-        let robot_name = robot.attribute("name").unwrap_or("").to_string();
-
-        // Links.
-        let mut links: Vec<RawLink> = Vec::new();
-        let mut link_index: HashMap<String, usize> = HashMap::new();
-        for node in robot
-            .children()
-            .filter(|c| c.is_element() && c.tag_name().name() == "link")
-        {
-            let name = name_of(node, "link")?;
-            let inertial = parse_inertial(node, &name)?;
-            if link_index.insert(name.clone(), links.len()).is_some() {
-                return Err(ModelError::DuplicateName {
-                    element: "link",
-                    name,
-                });
-            }
-            links.push(RawLink { name, inertial });
-        }
-        if links.is_empty() {
-            return Err(ModelError::NoLinks);
-        }
-
-        // Joints.
-        let mut joints: Vec<RawJoint> = Vec::new();
-        let mut joint_names_seen: HashMap<String, ()> = HashMap::new();
-        let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
-        for node in robot
-            .children()
-            .filter(|c| c.is_element() && c.tag_name().name() == "joint")
-        {
-            let name = name_of(node, "joint")?;
-            if joint_names_seen.insert(name.clone(), ()).is_some() {
-                return Err(ModelError::DuplicateName {
-                    element: "joint",
-                    name,
-                });
-            }
-            let ctx = || format!("joint {name:?}");
-            let kind = node.attribute("type").ok_or_else(|| ModelError::Missing {
-                context: ctx(),
-                what: "attribute \"type\"".to_string(),
-            })?;
-            let moving = match kind {
-                "revolute" | "continuous" => true,
-                "fixed" => false,
-                other => {
-                    return Err(ModelError::UnsupportedJoint {
-                        joint: name,
-                        kind: other.to_string(),
-                    })
-                }
-            };
-            let link_ref = |tag: &str| -> Result<usize, ModelError> {
-                let n = child(node, tag).ok_or_else(|| ModelError::Missing {
-                    context: ctx(),
-                    what: format!("<{tag}>"),
-                })?;
-                let l = n.attribute("link").ok_or_else(|| ModelError::Missing {
-                    context: ctx(),
-                    what: format!("attribute \"link\" on <{tag}>"),
-                })?;
-                link_index
-                    .get(l)
-                    .copied()
-                    .ok_or_else(|| ModelError::UnknownLink {
-                        joint: name.clone(),
-                        link: l.to_string(),
-                    })
-            };
-            let parent = link_ref("parent")?;
-            let child_link = link_ref("child")?;
-            if parent == child_link {
-                return Err(ModelError::Loop(links[parent].name.clone()));
-            }
-            let placement = origin(node, &ctx)?;
-            let axis = if moving {
-                let a = match child(node, "axis") {
-                    Some(a) => Vector3::from(numbers::<3>(a, "xyz", &ctx, Some([1.0, 0.0, 0.0]))?),
-                    None => Vector3::x(),
-                };
-                let n = a.norm();
-                if n < 1e-9 || !n.is_finite() {
-                    return Err(ModelError::InvalidAxis { joint: name });
-                }
-                a / n
-            } else {
-                Vector3::zeros()
-            };
-            if let Some(first) = parent_joint[child_link] {
-                return Err(ModelError::MultipleParents {
-                    link: links[child_link].name.clone(),
-                    first: joints[first].name.clone(),
-                    second: name,
-                });
-            }
-            parent_joint[child_link] = Some(joints.len());
-            joints.push(RawJoint {
-                name,
-                moving,
-                parent,
-                child: child_link,
-                origin: placement,
-                axis,
-            });
-        }
-
-        // Root.
-        let roots: Vec<usize> = (0..links.len())
-            .filter(|&l| parent_joint[l].is_none())
-            .collect();
-        if roots.len() > 1 {
-            return Err(ModelError::MultipleRoots(
-                roots.iter().map(|&l| links[l].name.clone()).collect(),
-            ));
-        }
-        let Some(&root) = roots.first() else {
-            // Every link has a parent: there is a loop.
-            return Err(ModelError::Loop(links[0].name.clone()));
-        };
-
-        // Children lists in file order of the joints.
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); links.len()];
-        for (j, joint) in joints.iter().enumerate() {
-            children[joint.parent].push(j);
-        }
-
-        // Depth-first traversal (explicit stack, children in file order).
-        // For each link: (body it belongs to, placement of the link in that body's frame).
-        let mut link_body: Vec<Option<(usize, Se3)>> = vec![None; links.len()];
-        let mut bodies: Vec<Body> = Vec::new();
-        let mut joint_names = Vec::new();
-        let mut frames = Vec::new();
-        let mut has_inertial: Vec<bool> = Vec::new();
-        bodies.push(Body {
-            name: links[root].name.clone(),
-            parent: None,
-            placement: Se3::identity(),
-            axis: Vector3::zeros(),
-            inertia: Inertia::zero(),
-            central: CentralInertia::default(),
-            fast_axis: None,
-        });
-        has_inertial.push(false);
-        link_body[root] = Some((0, Se3::identity()));
-        let mut stack: Vec<usize> = vec![root];
-        let mut visit_order = Vec::new();
-        while let Some(l) = stack.pop() {
-            visit_order.push(l);
-            let (body, in_body) = link_body[l].expect("visited links have a body");
-            frames.push(Frame {
-                name: links[l].name.clone(),
-                body,
-                placement: in_body,
-                identity: in_body == Se3::identity(),
-            });
-            if let Some((mass, com_frame, i_com)) = &links[l].inertial {
-                let p = in_body.compose(com_frame);
-                let com = p.translation;
-                let i_body = p.rotation * i_com * p.rotation.transpose();
-                bodies[body].inertia += Inertia::from_com(*mass, com, i_body);
-                has_inertial[body] = true;
-            }
-            for &j in &children[l] {
-                let joint = &joints[j];
-                if joint.moving {
-                    let b = bodies.len();
-                    bodies.push(Body {
-                        name: links[joint.child].name.clone(),
-                        parent: Some(body),
-                        placement: in_body.compose(&joint.origin),
-                        axis: joint.axis,
-                        inertia: Inertia::zero(),
-                        central: CentralInertia::default(),
-                        fast_axis: None,
-                    });
-                    has_inertial.push(false);
-                    joint_names.push(joint.name.clone());
-                    link_body[joint.child] = Some((b, Se3::identity()));
-                } else {
-                    link_body[joint.child] = Some((body, in_body.compose(&joint.origin)));
-                }
-            }
-            // Push in reverse so that the first child is visited first. Moving bodies are
-            // numbered when their parent is visited, which keeps parent < child; the
-            // depth-first order of the joint numbering follows from visiting subtrees whole.
-            for &j in children[l].iter().rev() {
-                stack.push(joints[j].child);
-            }
-        }
-        if let Some(l) = (0..links.len()).find(|&l| link_body[l].is_none()) {
-            return Err(ModelError::Loop(links[l].name.clone()));
-        }
-        for (b, body) in bodies.iter().enumerate() {
-            if !has_inertial[b] {
-                return Err(ModelError::MissingInertial {
-                    link: body.name.clone(),
-                });
-            }
-        }
-
-        let mut model = Model {
-            name: robot_name,
-            bodies,
-            joint_names,
-            frame_index: HashMap::new(),
-            frames,
-            feet: Vec::new(),
-            hands: Vec::new(),
-            sole: SoleGeometry::default(),
-            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
-            total_mass: 0.0,
-        };
-        model.renumber_depth_first();
-        for body in model.bodies.iter_mut() {
-            body.central = CentralInertia::from_inertia(&body.inertia);
-        }
-        for body in model.bodies.iter_mut().skip(1) {
-            if body.placement.rotation == Matrix3::identity() {
-                body.fast_axis = (0..3).find_map(|k| {
-                    let a = body.axis;
-                    let others = (0..3).filter(|&i| i != k).all(|i| a[i] == 0.0);
-                    (others && a[k].abs() == 1.0).then_some((k, a[k]))
-                });
-            }
-        }
-        model.frame_index = model
-            .frames
-            .iter()
-            .enumerate()
-            .map(|(i, f)| (f.name.clone(), i))
-            .collect();
-        model.total_mass = model.bodies.iter().map(|b| b.inertia.mass).sum();
-        let ids = |names: &[&str]| -> Vec<FrameId> {
-            if names.iter().all(|n| model.frame_index.contains_key(*n)) {
-                names
-                    .iter()
-                    .map(|n| FrameId(model.frame_index[*n]))
-                    .collect()
-            } else {
-                Vec::new()
-            }
-        };
-        model.feet = ids(&DEFAULT_FEET);
-        model.hands = ids(&DEFAULT_HANDS);
+        let raw = parse(text)?;
+        let tree = tree(&raw)?;
+        let model = number(raw, &tree);
+        check_mass_matrix(&model)?;
         Ok(model)
-    }
-
-    /// Renumbers the bodies so that each subtree's bodies are contiguous (true depth-first
-    /// order, as Pinocchio numbers joints), keeping parent < child.
-    fn renumber_depth_first(&mut self) {
-        let n = self.bodies.len();
-        let mut kids: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for (b, body) in self.bodies.iter().enumerate().skip(1) {
-            kids[body.parent.expect("non-root bodies have parents")].push(b);
-        }
-        let mut order = Vec::with_capacity(n);
-        let mut stack = vec![0usize];
-        while let Some(b) = stack.pop() {
-            order.push(b);
-            for &k in kids[b].iter().rev() {
-                stack.push(k);
-            }
-        }
-        let mut new_of_old = vec![0usize; n];
-        for (new, &old) in order.iter().enumerate() {
-            new_of_old[old] = new;
-        }
-        let mut bodies: Vec<Body> = order.iter().map(|&o| self.bodies[o].clone()).collect();
-        for body in bodies.iter_mut() {
-            body.parent = body.parent.map(|p| new_of_old[p]);
-        }
-        let names: Vec<String> = order
-            .iter()
-            .skip(1)
-            .map(|&o| self.joint_names[o - 1].clone())
-            .collect();
-        for f in self.frames.iter_mut() {
-            f.body = new_of_old[f.body];
-        }
-        self.bodies = bodies;
-        self.joint_names = names;
-    }
-
-    /// Chooses which frames are the feet (sole frames, 6-D contacts) and the hands (points,
-    /// 3-D tasks) for which [`crate::compute_all`] computes Jacobians.
-    pub fn with_end_effectors(
-        mut self,
-        feet: &[&str],
-        hands: &[&str],
-    ) -> Result<Model, ModelError> {
-        let feet = feet
-            .iter()
-            .map(|n| self.frame_id(n))
-            .collect::<Result<Vec<_>, _>>()?;
-        let hands = hands
-            .iter()
-            .map(|n| self.frame_id(n))
-            .collect::<Result<Vec<_>, _>>()?;
-        self.feet = feet;
-        self.hands = hands;
-        Ok(self)
-    }
-
-    /// Sets the sole rectangle used by the contact models.
-    pub fn with_sole_geometry(mut self, sole: SoleGeometry) -> Model {
-        self.sole = sole;
-        self
     }
 
     /// The URDF's robot name.
@@ -806,9 +840,41 @@ impl Model {
             .position(|n| n == name)
             .ok_or_else(|| ModelError::UnknownJoint(name.to_string()))
     }
+    /// The body moved by joint `j`.
+    pub fn joint_body(&self, j: usize) -> usize {
+        j + 1
+    }
+    /// The first velocity coordinate of body `b`'s joint: `qd[idx_v(b)]` (the base: 0..6).
+    #[inline]
+    pub fn idx_v(&self, b: usize) -> usize {
+        self.idx_v[b]
+    }
+    /// The first configuration coordinate of body `b`'s joint: `q[idx_q(b)]` (the base:
+    /// 0..7).
+    #[inline]
+    pub fn idx_q(&self, b: usize) -> usize {
+        self.idx_q[b]
+    }
     /// The bodies: 0 is the floating base, body `j + 1` is moved by joint `j`.
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
+    }
+    /// The bodies whose joints move `body`: the body itself up to (not including) the base.
+    pub fn supporting_bodies(&self, body: usize) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut b = body;
+        while b != 0 {
+            out.push(b);
+            b = self.bodies[b].parent.unwrap_or(0);
+        }
+        out
+    }
+    /// The velocity columns of the joints that move `body`, from the body up to the base.
+    pub fn supporting_columns(&self, body: usize) -> Vec<usize> {
+        self.supporting_bodies(body)
+            .into_iter()
+            .map(|b| self.idx_v[b])
+            .collect()
     }
     /// Every URDF link as a frame.
     pub fn frames(&self) -> &[Frame] {
@@ -824,18 +890,6 @@ impl Model {
             .get(name)
             .map(|&i| FrameId(i))
             .ok_or_else(|| ModelError::UnknownFrame(name.to_string()))
-    }
-    /// The foot (sole) frames, in order: `[r_sole, l_sole]` for the humanoid.
-    pub fn feet(&self) -> &[FrameId] {
-        &self.feet
-    }
-    /// The hand-point frames, in order: `[r_hand, l_hand]` for the humanoid.
-    pub fn hands(&self) -> &[FrameId] {
-        &self.hands
-    }
-    /// The sole rectangle (default: 0.10 m x 0.06 m, half-lengths 0.05 x 0.03).
-    pub fn sole_geometry(&self) -> SoleGeometry {
-        self.sole
     }
     /// Gravity in world axes, `(0, 0, -9.81)`.
     pub fn gravity(&self) -> Vector3<f64> {
@@ -864,17 +918,22 @@ mod tests {
         assert_eq!(m.name(), "humanoid");
         for (b, body) in m.bodies().iter().enumerate().skip(1) {
             assert!(body.parent().unwrap() < b);
+            assert_eq!(m.idx_v(b), 6 + (b - 1));
+            assert_eq!(m.idx_q(b), 7 + (b - 1));
         }
         assert_eq!(m.joint_names()[0], "r_hip_yaw");
         assert_eq!(m.joint_names()[5], "r_ankle_roll");
         assert_eq!(m.joint_names()[6], "l_hip_yaw");
         assert_eq!(m.joint_names()[12], "r_shoulder_pitch");
         assert_eq!(m.joint_names()[19], "l_elbow_pitch");
-        assert_eq!(m.feet().len(), 2);
-        assert_eq!(m.hands().len(), 2);
         // The head is welded to the waist.
         let head = m.frame_id("head").unwrap();
         assert_eq!(m.frame(head).body(), 0);
         assert!((m.bodies()[0].inertia().mass - 2.8).abs() < 1e-12);
+        // Limits from <limit>: the knee bends one way.
+        let knee = m.joint_index("r_knee_pitch").unwrap();
+        assert_eq!(m.bodies()[m.joint_body(knee)].limits(), Some((0.0, 2.4)));
+        let sole = m.frame(m.frame_id("r_sole").unwrap()).body();
+        assert_eq!(m.supporting_columns(sole), vec![11, 10, 9, 8, 7, 6]);
     }
 }

@@ -1,32 +1,30 @@
-//! The references of the CoM-shift experiment (balance.md sec. 4): a DCM stabilizer for the
-//! linear momentum, orientation holding for the angular part, fixed feet and hands.
+//! The references a control loop gives the [`crate::BalanceController`] ([`References`]), the
+//! stabilizer that turns them and the state into what the controllers are asked for
+//! ([`Stabilizer`] -> [`Targets`]), and the CoM motion of the experiment ([`ComShift`]).
 //!
-//! - CoM target: `r_C^des(t) = c_0 + s(t / T) * shift`, `s` the quintic `10 u^3 - 15 u^4 + 6 u^5`
-//!   (zero velocity and acceleration at both ends), held after `T`. Defaults: shift
-//!   `(0, +35, 0)` mm, `T = 2` s.
-//! - DCM: `w = sqrt(g / z_c)` (`z_c` the initial CoM height above the soles), `xi = c + cd / w`,
+//! - Linear momentum from the divergent component of motion (DCM): `w = sqrt(g / z_c)` (`z_c`
+//!   the CoM reference's height above the feet references), `xi = c + cd / w`,
 //!   `xi_ref = c_ref + cd_ref / w`, desired CMP
 //!   `r_cmp = xi - xid_ref / w + (k_xi / w)(xi - xi_ref)` (horizontal), so that the DCM error
 //!   decays as `exp(-k_xi t)`. Desired contact force: horizontal `m w^2 (c - r_cmp)`, vertical
 //!   `m (g + kp_z (z_ref - z) - kd_z zd)`.
 //! - Angular: the desired rate of centroidal angular momentum
-//!   `I_C (kp_rot log(R_0 R^T) - kd_rot omega)` (world axes), `I_C` the composite rotational
+//!   `I_C (kp_rot log(R_ref R^T) - kd_rot omega)` (world axes), `I_C` the composite rotational
 //!   inertia about the CoM (from the base block of `A_B`), `R`, `omega` the base's orientation
 //!   and angular velocity.
 //! - `F_B^ref`: the contact wrench (force above, moment about the CoM above) moved to the base
 //!   origin and expressed in the base frame, the frame of the rows of `A_B` (Pinocchio's
 //!   free-flyer); `L_B_dot^ref = F_B^ref - G_B`.
-//! - Feet: `a_k = -kp_foot e_k - kd_foot v_k` (LOCAL), `e_k = [R_k^T (p_k - p_k0); log(R_k0^T
-//!   R_k)]`, `v_k = J_k qd`: the drift correction of the closed chain.
-//! - Hands: `Vd = kp_hand (p_0 - p) - kd_hand v`.
-//! - Posture (MO-pinv's self-motion): `kp_posture (theta_0 - theta) - kd_posture thetad`.
+//! - Feet: `a_k = -kp_foot e_k - kd_foot v_k` (LOCAL), `e_k = [R_k^T (p_k - p_k,ref);
+//!   log(R_k,ref^T R_k)]`, `v_k = J_k qd`: the drift correction of the closed chain.
+//! - Hands: `Vd = a_ref + kp_hand (p_ref - p) + kd_hand (v_ref - v)`.
+//! - Posture (MO-pinv's self-motion): `kp_posture (theta_ref - theta) - kd_posture thetad`.
 //! - Load share: the desired CMP projected on the segment between the sole centres; the
 //!   share of the left foot is the projection's parameter from right (0) to left (1).
 
-use crate::controllers::{Inputs, Targets, NJ};
-use crate::dynamics::Data;
+use crate::controllers::{Inputs, Targets};
 use crate::spatial::{log3, Force, Se3};
-use nalgebra::{Matrix3, SVector, Vector2, Vector3};
+use nalgebra::{DVector, Matrix3, Vector2, Vector3};
 
 /// Gains of the references.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,7 +61,19 @@ impl Default for Gains {
     }
 }
 
-/// The CoM motion.
+/// The state the targets were computed from, kept for logging.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ReferenceState {
+    /// The CoM.
+    pub com: Vector3<f64>,
+    /// The CoM reference.
+    pub com_ref: Vector3<f64>,
+    /// Desired CMP (world, horizontal).
+    pub cmp: Vector2<f64>,
+}
+
+/// The CoM motion of the experiment: a quintic from `c_0` to `c_0 + shift` over
+/// `duration`, then held.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComShift {
     /// Total displacement [m] (world axes).
@@ -73,6 +83,7 @@ pub struct ComShift {
 }
 
 impl Default for ComShift {
+    /// The paper's `(0, +35, 0)` mm over 2 s.
     fn default() -> Self {
         ComShift {
             shift: Vector3::new(0.0, 0.035, 0.0),
@@ -81,30 +92,14 @@ impl Default for ComShift {
     }
 }
 
-/// The state the references are computed from, kept for logging.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ReferenceState {
-    pub com: Vector3<f64>,
-    pub com_ref: Vector3<f64>,
-    /// Desired CMP (world, horizontal).
-    pub cmp: Vector2<f64>,
-}
-
-/// The DCM stabilizer and the task references (module docs).
-#[derive(Clone, Debug)]
-pub struct Reference {
-    pub gains: Gains,
-    pub motion: ComShift,
-    c0: Vector3<f64>,
-    r0: Matrix3<f64>,
-    feet0: [Se3; 2],
-    hands0: [Vector3<f64>; 2],
-    theta0: SVector<f64, NJ>,
-    omega: f64,
-    mass: f64,
-    g: f64,
-    /// The last state (for logging).
-    pub last: ReferenceState,
+impl ComShift {
+    /// Position, velocity and acceleration at `t` from `c0`.
+    pub fn at(&self, c0: &Vector3<f64>, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let d = self.duration;
+        let (s, sd, sdd) = quintic(t / d);
+        let sh = self.shift;
+        (c0 + sh * s, sh * (sd / d), sh * (sdd / (d * d)))
+    }
 }
 
 /// Quintic `s(u)`, `s'(u)`, `s''(u)` on `[0, 1]`, constant outside.
@@ -123,60 +118,102 @@ fn quintic(u: f64) -> (f64, f64, f64) {
     }
 }
 
-impl Reference {
-    /// References around the state in `data` (after [`crate::compute_all`] at the initial
-    /// posture `inputs` were filled from).
-    pub fn new(data: &Data, inputs: &Inputs, gains: Gains, motion: ComShift, g: f64) -> Self {
-        let c0 = data.com();
-        let ground =
-            0.5 * (data.sole_placement(0).translation.z + data.sole_placement(1).translation.z);
-        let zc = c0.z - ground;
-        Reference {
+/// What a control loop asks of the robot at one tick (module docs): where the CoM should be
+/// (with its velocity and acceleration), the base's orientation, where the soles stand, where
+/// the hands should be, and a posture for the remaining freedom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct References {
+    /// CoM position (world).
+    pub com: Vector3<f64>,
+    /// CoM velocity (world).
+    pub com_velocity: Vector3<f64>,
+    /// CoM acceleration (world).
+    pub com_acceleration: Vector3<f64>,
+    /// Base orientation (world).
+    pub base_rotation: Matrix3<f64>,
+    /// Sole placements (right, left; world): the contacts to hold.
+    pub feet: [Se3; 2],
+    /// Hand point positions (right, left; world).
+    pub hands: [Vector3<f64>; 2],
+    /// Hand point velocities (world).
+    pub hand_velocities: [Vector3<f64>; 2],
+    /// Hand point accelerations (world).
+    pub hand_accelerations: [Vector3<f64>; 2],
+    /// Joint angles for the self-motion, in velocity-column order (`posture[c - 6]`).
+    pub posture: DVector<f64>,
+}
+
+impl References {
+    /// The state in `inputs` held: its CoM, base orientation, soles, hands and joint angles,
+    /// at rest.
+    pub fn hold(inputs: &Inputs) -> References {
+        References {
+            com: inputs.com,
+            com_velocity: Vector3::zeros(),
+            com_acceleration: Vector3::zeros(),
+            base_rotation: inputs.base.rotation,
+            feet: inputs.feet,
+            hands: inputs.hands,
+            hand_velocities: [Vector3::zeros(); 2],
+            hand_accelerations: [Vector3::zeros(); 2],
+            posture: inputs.theta.clone(),
+        }
+    }
+
+    /// Whether every entry is finite and the CoM is above the feet.
+    pub fn is_valid(&self) -> bool {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        finite(self.com.as_slice())
+            && finite(self.com_velocity.as_slice())
+            && finite(self.com_acceleration.as_slice())
+            && finite(self.base_rotation.as_slice())
+            && self
+                .feet
+                .iter()
+                .all(|f| finite(f.rotation.as_slice()) && finite(f.translation.as_slice()))
+            && (0..2).all(|k| {
+                finite(self.hands[k].as_slice())
+                    && finite(self.hand_velocities[k].as_slice())
+                    && finite(self.hand_accelerations[k].as_slice())
+            })
+            && finite(self.posture.as_slice())
+            && self.com_height() > 0.0
+    }
+
+    /// The CoM reference's height above the mean of the soles' references.
+    pub fn com_height(&self) -> f64 {
+        self.com.z - 0.5 * (self.feet[0].translation.z + self.feet[1].translation.z)
+    }
+}
+
+/// The DCM stabilizer and the task references (module docs).
+#[derive(Clone, Debug, Default)]
+pub struct Stabilizer {
+    /// The gains.
+    pub gains: Gains,
+    /// The last step's CoM, CoM reference and desired CMP (for logging).
+    pub last: ReferenceState,
+}
+
+impl Stabilizer {
+    /// A stabilizer with these gains.
+    pub fn new(gains: Gains) -> Self {
+        Stabilizer {
             gains,
-            motion,
-            c0,
-            r0: data.body_placement(0).rotation,
-            feet0: [*data.sole_placement(0), *data.sole_placement(1)],
-            hands0: [data.hand_position(0), data.hand_position(1)],
-            theta0: inputs.theta,
-            omega: (g / zc).sqrt(),
-            mass: data.total_mass(),
-            g,
             last: ReferenceState::default(),
         }
     }
 
-    /// The CoM reference at `t`: position, velocity, acceleration.
-    pub fn com_reference(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let d = self.motion.duration;
-        let (s, sd, sdd) = quintic(t / d);
-        let sh = self.motion.shift;
-        (self.c0 + sh * s, sh * (sd / d), sh * (sdd / (d * d)))
-    }
-
-    /// The final CoM target.
-    pub fn com_target(&self) -> Vector3<f64> {
-        self.c0 + self.motion.shift
-    }
-
-    /// The initial sole placements.
-    pub fn feet0(&self) -> &[Se3; 2] {
-        &self.feet0
-    }
-
-    /// `omega = sqrt(g / z_c)`.
-    pub fn omega(&self) -> f64 {
-        self.omega
-    }
-
-    /// Fills `out` for time `t` from the state in `data` / `inputs`. Allocates nothing.
-    pub fn update(&mut self, t: f64, data: &Data, inputs: &Inputs, out: &mut Targets) {
+    /// Fills `out` from the references and the state in `inputs` (filled for this step).
+    /// Allocates nothing. `refs` must be valid ([`References::is_valid`]).
+    pub fn update(&mut self, refs: &References, inputs: &Inputs, out: &mut Targets) {
         let gk = &self.gains;
-        let w = self.omega;
-        let m = self.mass;
-        let (c_ref, cd_ref, cdd_ref) = self.com_reference(t);
-        let c = data.com();
-        let cd = data.com_velocity();
+        let g = inputs.g;
+        let w = (g / refs.com_height()).sqrt();
+        let m = inputs.mass;
+        let (c_ref, cd_ref, cdd_ref) = (refs.com, refs.com_velocity, refs.com_acceleration);
+        let c = inputs.com;
+        let cd = inputs.com_velocity;
         let xi = c + cd / w;
         let xi_ref = c_ref + cd_ref / w;
         let xid_ref = cd_ref + cdd_ref / w;
@@ -184,18 +221,18 @@ impl Reference {
         let force = Vector3::new(
             m * w * w * (c.x - cmp.x),
             m * w * w * (c.y - cmp.y),
-            m * (self.g + gk.kp_z * (c_ref.z - c.z) - gk.kd_z * cd.z),
+            m * (g + gk.kp_z * (c_ref.z - c.z) - gk.kd_z * cd.z),
         );
 
         // Angular: composite rotational inertia about the CoM from A_B's base block.
-        let base = data.body_placement(0);
+        let base = &inputs.base;
         let hx = inputs.a_b.fixed_view::<3, 3>(3, 0).into_owned(); // m [c_B]x
         let io = inputs.a_b.fixed_view::<3, 3>(3, 3).into_owned();
         let ic_base = io + hx * hx / m;
         let rot = base.rotation;
         let ic = rot * ic_base * rot.transpose();
         let omega_w = rot * inputs.qd.fixed_rows::<3>(3);
-        let e_rot = log3(&(self.r0 * rot.transpose()));
+        let e_rot = log3(&(refs.base_rotation * rot.transpose()));
         let kdot = ic * (e_rot * gk.kp_rot - omega_w * gk.kd_rot);
 
         // The contact wrench about the world origin, then at the base in base axes.
@@ -206,33 +243,34 @@ impl Reference {
 
         // Feet.
         for k in 0..2 {
-            let s = data.sole_placement(k);
-            let s0 = &self.feet0[k];
+            let s = &inputs.feet[k];
+            let s0 = &refs.feet[k];
             let ep = s.rotation.transpose() * (s.translation - s0.translation);
             let er = log3(&(s0.rotation.transpose() * s.rotation));
-            let v = inputs.j_feet.fixed_rows::<6>(6 * k) * inputs.qd;
+            let v = velocity6(&inputs.j_feet[k], &inputs.qd);
             for i in 0..3 {
-                out.feet_acc[6 * k + i] = -gk.kp_foot * ep[i] - gk.kd_foot * v[i];
-                out.feet_acc[6 * k + 3 + i] = -gk.kp_foot * er[i] - gk.kd_foot * v[3 + i];
+                out.feet_acc[k][i] = -gk.kp_foot * ep[i] - gk.kd_foot * v[i];
+                out.feet_acc[k][3 + i] = -gk.kp_foot * er[i] - gk.kd_foot * v[3 + i];
             }
         }
         // Hands.
-        let vh = inputs.j_hands * inputs.qd;
         for k in 0..2 {
-            let p = data.hand_position(k);
+            let p = inputs.hands[k];
+            let v = velocity3(&inputs.j_hands[k], &inputs.qd);
             for i in 0..3 {
-                out.hands_acc[3 * k + i] =
-                    gk.kp_hand * (self.hands0[k][i] - p[i]) - gk.kd_hand * vh[3 * k + i];
+                out.hands_acc[3 * k + i] = refs.hand_accelerations[k][i]
+                    + gk.kp_hand * (refs.hands[k][i] - p[i])
+                    + gk.kd_hand * (refs.hand_velocities[k][i] - v[i]);
             }
         }
         // Posture.
-        for j in 0..NJ {
-            out.posture_acc[j] = gk.kp_posture * (self.theta0[j] - inputs.theta[j])
+        for j in 0..out.posture_acc.len() {
+            out.posture_acc[j] = gk.kp_posture * (refs.posture[j] - inputs.theta[j])
                 - gk.kd_posture * inputs.qd[6 + j];
         }
         // Load share from the CMP projected on the segment right -> left.
-        let pr = data.sole_placement(0).translation.xy();
-        let pl = data.sole_placement(1).translation.xy();
+        let pr = inputs.feet[0].translation.xy();
+        let pl = inputs.feet[1].translation.xy();
         let seg = pl - pr;
         let len2 = seg.norm_squared();
         let tt = if len2 > 1e-12 {
@@ -247,4 +285,26 @@ impl Reference {
             cmp: cmp.xy(),
         };
     }
+}
+
+/// `J qd` for a 6-row Jacobian, without allocating.
+fn velocity6(j: &nalgebra::Matrix6xX<f64>, qd: &DVector<f64>) -> nalgebra::Vector6<f64> {
+    let mut v = nalgebra::Vector6::zeros();
+    for (c, &x) in qd.iter().enumerate() {
+        if x != 0.0 {
+            v += j.fixed_view::<6, 1>(0, c) * x;
+        }
+    }
+    v
+}
+
+/// `J qd` for a 3-row Jacobian, without allocating.
+fn velocity3(j: &nalgebra::Matrix3xX<f64>, qd: &DVector<f64>) -> Vector3<f64> {
+    let mut v = Vector3::zeros();
+    for (c, &x) in qd.iter().enumerate() {
+        if x != 0.0 {
+            v += j.fixed_view::<3, 1>(0, c) * x;
+        }
+    }
+    v
 }

@@ -1,9 +1,9 @@
 //! Reporting the experiment: the Table 3 printout beside the paper's figures, the task
-//! metrics, the JSON of balance.md sec. 7, CSV trajectories and SVG plots (the qp-json dumps
+//! metrics, the JSON of docs/balance.md, CSV trajectories and SVG plots (the qp-json dumps
 //! of `--dump-qps` are written by `qp_dual::json`).
 
 use crate::experiment::{Config, Row, RowResult, Stats};
-use crate::model::SoleGeometry;
+use crate::task::SoleGeometry;
 use plotters::prelude::*;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -51,16 +51,6 @@ fn paper(row: Row) -> &'static PaperRow {
     &PAPER[row.number() - 1]
 }
 
-fn name(row: Row) -> &'static str {
-    match row {
-        Row::PinvPinv => "FO pinv + MO pinv",
-        Row::QpPinv => "FO QP   + MO pinv",
-        Row::PinvQp => "FO pinv + MO QP  ",
-        Row::QpQp => "FO QP   + MO QP  ",
-        Row::NonSequential => "one QP (F, qdd)  ",
-    }
-}
-
 fn cell(ours: &Stats, paper: Option<(f64, f64)>, nonseq: bool) -> String {
     if nonseq {
         return format!("{:>27}", "-");
@@ -98,7 +88,7 @@ pub fn table(results: &[RowResult], title: &str) -> String {
             s,
             "{:<3} {:<18} {} {} {} {:>7.1}x | {:>7.2} {:>7.2} {:>9.2}",
             r.row.number(),
-            name(r.row),
+            r.row.label(),
             cell(&t.fo, p.fo, ns),
             cell(&t.mo, p.mo, ns),
             cell(&t.all, Some(p.all), false),
@@ -163,7 +153,7 @@ fn stats_json(s: &Stats) -> Value {
     json!({"max": s.max, "avg": s.avg, "median": s.median, "p99": s.p99})
 }
 
-/// The results as the JSON of balance.md sec. 7.
+/// The results as the JSON of docs/balance.md.
 pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Value {
     let runs = results.first().map_or(0, |r| r.runs);
     let rows: Vec<Value> = results
@@ -340,7 +330,7 @@ fn plot_com(path: &Path, results: &[RowResult]) -> PlotResult {
                 r.records.iter().map(|s| (s.t, s.com.y * 1e3)),
                 c.stroke_width(1),
             ))?
-            .label(format!("row {} ({})", r.row.number(), name(r.row).trim()))
+            .label(format!("row {} ({})", r.row.number(), r.row.label().trim()))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
     }
     chart
@@ -490,7 +480,7 @@ fn plot_times(path: &Path, results: &[RowResult]) -> PlotResult {
                 r.records.iter().map(|s| (s.t, us(s).min(hi))),
                 c.stroke_width(1),
             ))?
-            .label(format!("row {} ({})", r.row.number(), name(r.row).trim()))
+            .label(format!("row {} ({})", r.row.number(), r.row.label().trim()))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
     chart

@@ -113,8 +113,10 @@ fn dynamics_on_the_shipped_model_matches_the_library() {
         assert!((gb[k] - data.g_b()[k]).abs() < 1e-12);
     }
     let jd = vector(&feet["l_sole"]["Jdot_qd"]);
+    let l_sole = model.frame_id("l_sole").unwrap();
+    let a = balance::frame_acceleration(&model, &data, l_sole, balance::ReferenceFrame::Local);
     for (k, x) in jd.iter().enumerate() {
-        assert!((x - data.sole_jdot_qd(1)[k]).abs() < 1e-12);
+        assert!((x - a.to_vector()[k]).abs() < 1e-12);
     }
     assert_eq!(vector(&v["bias"]).len(), 26);
     assert_eq!(v["joint_names"][3], "r_knee_pitch");

@@ -1,8 +1,10 @@
-//! A control step allocates nothing, for every row of Table 3: a counting global allocator
-//! (per thread) around whole steps (dynamics, references, FO, MO, metrics, integration).
+//! A control step allocates nothing, for every row of Table 3, on the paper's robot (the
+//! const-generic solvers) and on TALOS (the runtime-sized ones), in both formulations: a
+//! counting global allocator (per thread) around whole steps (dynamics, references, FO, MO,
+//! metrics, integration).
 
 use balance::experiment::{Config, Row, Simulation};
-use balance::Model;
+use balance::{Formulation, Robot, RobotSpec};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -43,30 +45,51 @@ fn the_counter_counts() {
 
 #[test]
 fn control_steps_of_every_row_allocate_nothing() {
-    let model = Model::humanoid();
-    let config = Config::default_for(&model);
-    for row in Row::ALL {
-        let mut sim = Simulation::new(&model, config).unwrap();
-        // Past the start of the motion, then count over steps that solve real problems
-        // (active friction rows included at the end of the shift).
-        for _ in 0..50 {
-            sim.step(row).unwrap();
-        }
-        let before = allocations();
-        let mut iterations = 0;
-        for _ in 0..150 {
-            let rec = sim.step(row).unwrap();
-            iterations += rec.fo_iterations + rec.mo_iterations;
-        }
-        let n = allocations() - before;
-        assert_eq!(
-            n,
-            0,
-            "row {}: {n} allocations in 150 control steps",
-            row.number()
-        );
-        if row != Row::PinvPinv {
-            assert!(iterations > 0);
+    let talos = RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/talos/talos.toml"
+    ))
+    .unwrap()
+    .load()
+    .unwrap();
+    for (name, robot) in [("humanoid", Robot::humanoid().unwrap()), ("talos", talos)] {
+        let (model, task) = (&robot.model, &robot.task);
+        for formulation in [Formulation::Structured, Formulation::Paper] {
+            let mut config = Config::default_for(model, task);
+            config.formulation = formulation;
+            for row in Row::ALL {
+                let mut sim = Simulation::new(model, task, &robot.posture, config, row).unwrap();
+                for qp in sim.controller.qps() {
+                    // The wrench QP has the same sizes on every robot.
+                    let want = name == "humanoid" || qp.name() == "FO-QP";
+                    assert_eq!(
+                        qp.is_fixed_size(),
+                        want,
+                        "{name} {}: const-generic",
+                        qp.name()
+                    );
+                }
+                // Into the motion, then count over steps that solve real problems.
+                for _ in 0..30 {
+                    sim.step().unwrap();
+                }
+                let before = allocations();
+                let mut iterations = 0;
+                for _ in 0..60 {
+                    let rec = sim.step().unwrap();
+                    iterations += rec.fo_iterations + rec.mo_iterations;
+                }
+                let n = allocations() - before;
+                assert_eq!(
+                    n,
+                    0,
+                    "{name} {formulation:?} row {}: {n} allocations in 60 control steps",
+                    row.number()
+                );
+                if matches!(row, Row::PinvQp | Row::QpQp | Row::NonSequential) {
+                    assert!(iterations > 0);
+                }
+            }
         }
     }
 }

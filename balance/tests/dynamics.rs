@@ -2,10 +2,11 @@
 //! RNEA. Every expected value is computed here from forward kinematics, the model's inertias
 //! or first principles, not read back from the quantity under test.
 
+use balance::controllers::Inputs;
 use balance::spatial::{log6, Force, Motion, Se3};
 use balance::{
-    compute_all, crba, forward_kinematics, frame_jacobian, initial_posture, integrate, rnea, Data,
-    Model, ReferenceFrame,
+    compute_all, crba, forward_kinematics, frame_jacobian, integrate, rnea, Data, Model,
+    ReferenceFrame, Robot, Task,
 };
 use nalgebra::{DMatrix, DVector, Matrix6xX, UnitQuaternion, Vector3};
 
@@ -38,7 +39,8 @@ impl Rng {
 
 fn states(model: &Model, count: usize) -> Vec<(DVector<f64>, DVector<f64>)> {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let mut out = vec![(initial_posture(model).unwrap(), rng.vector(model.nv(), 1.0))];
+    let posture = Robot::humanoid().unwrap().posture;
+    let mut out = vec![(posture, rng.vector(model.nv(), 1.0))];
     for _ in 0..count {
         out.push((rng.config(model), rng.vector(model.nv(), 1.5)));
     }
@@ -68,6 +70,15 @@ fn local_twist(m0: &Se3, plus: &Se3, minus: &Se3, eps: f64) -> Motion {
     let a = log6(&m0.inv_compose(plus));
     let b = log6(&m0.inv_compose(minus));
     (a - b) * (0.5 / eps)
+}
+
+/// The task terms (sole and hand Jacobians, Jdot qd, P_c) of the paper's task at a state.
+fn terms(model: &Model, data: &mut Data, q: &DVector<f64>, qd: &DVector<f64>) -> Inputs {
+    let task = Task::humanoid(model).unwrap();
+    compute_all(model, data, q, qd);
+    let mut inputs = Inputs::new(model, &task);
+    inputs.fill(model, data, &task, q, qd);
+    inputs
 }
 
 fn max_abs(m: &DMatrix<f64>) -> f64 {
@@ -119,21 +130,21 @@ fn shipped_model_numbers() {
     assert!((ra.xy() - r.xy()).norm() < 1e-12);
     let rs = frames[model.frame_id("r_sole").unwrap().0].rotation;
     assert!((rs.column(2) - Vector3::z()).norm() < 1e-12);
-    let sole = model.sole_geometry();
+    let sole = Task::humanoid(&model).unwrap().sole;
     assert_eq!((sole.half_length, sole.half_width), (0.05, 0.03));
 }
 
 #[test]
-fn initial_posture_stands_on_flat_soles_with_com_over_feet() {
+fn the_crouch_stands_on_flat_soles_with_com_over_feet() {
     let model = Model::humanoid();
-    let q = initial_posture(&model).unwrap();
+    let q = Robot::humanoid().unwrap().posture;
     let mut data = Data::new(&model);
-    compute_all(&model, &mut data, &q, &DVector::zeros(model.nv()));
+    let inputs = terms(&model, &mut data, &q, &DVector::zeros(model.nv()));
     let knee = model.joint_index("r_knee_pitch").unwrap();
     assert!(q[7 + knee] > 0.3, "bent knees");
     let mut mid = Vector3::zeros();
     for k in 0..2 {
-        let s = data.sole_placement(k);
+        let s = &inputs.feet[k];
         assert!(s.translation.z.abs() < 1e-12);
         assert!((s.rotation - nalgebra::Matrix3::identity()).norm() < 1e-12);
         mid += s.translation * 0.5;
@@ -143,7 +154,7 @@ fn initial_posture_stands_on_flat_soles_with_com_over_feet() {
     // Static equilibrium: half the weight on each sole, no moments, balances gravity exactly.
     let w = model.total_mass() * 9.81;
     let f = DVector::from_column_slice(&[0., 0., w / 2., 0., 0., 0., 0., 0., w / 2., 0., 0., 0.]);
-    let lhs = data.p_c() * f;
+    let lhs = inputs.p_c * f;
     assert!(
         (lhs - data.g_b()).norm() < 1e-9,
         "P_c F = G_B standing still"
@@ -155,21 +166,22 @@ fn sole_and_hand_jacobians_match_finite_differences() {
     let model = Model::humanoid();
     let mut data = Data::new(&model);
     let eps = 1e-6;
+    let task = Task::humanoid(&model).unwrap();
     for (q, qd) in states(&model, 4) {
-        compute_all(&model, &mut data, &q, &qd);
+        let inputs = terms(&model, &mut data, &q, &qd);
         let (_, f0) = placements(&model, &q);
         for k in 0..model.nv() {
             let e = unit(model.nv(), k);
             let (_, fp) = placements(&model, &integrate(&model, &q, &(&e * eps)));
             let (_, fm) = placements(&model, &integrate(&model, &q, &(&e * -eps)));
-            for (i, &id) in model.feet().iter().enumerate() {
+            for (i, &id) in task.feet.iter().enumerate() {
                 let t = local_twist(&f0[id.0], &fp[id.0], &fm[id.0], eps).to_vector();
-                let col = data.sole_jacobian(i).column(k).into_owned();
+                let col = inputs.j_feet[i].column(k).into_owned();
                 assert!((t - col).norm() < 1e-7, "foot {i} column {k}: {t} vs {col}");
             }
-            for (i, &id) in model.hands().iter().enumerate() {
+            for (i, &id) in task.hands.iter().enumerate() {
                 let v = (fp[id.0].translation - fm[id.0].translation) / (2.0 * eps);
-                let col = data.hand_jacobian(i).column(k).into_owned();
+                let col = inputs.j_hands[i].column(k).into_owned();
                 assert!((v - col).norm() < 1e-7, "hand {i} column {k}");
             }
         }
@@ -230,17 +242,17 @@ fn jdot_qd_matches_finite_differences_of_j_qd() {
     let mut dm = Data::new(&model);
     let eps = 1e-6;
     for (q, qd) in states(&model, 4) {
-        compute_all(&model, &mut data, &q, &qd);
-        compute_all(&model, &mut dp, &integrate(&model, &q, &(&qd * eps)), &qd);
-        compute_all(&model, &mut dm, &integrate(&model, &q, &(&qd * -eps)), &qd);
-        for k in 0..model.feet().len() {
-            let fd = (dp.sole_jacobian(k) * &qd - dm.sole_jacobian(k) * &qd) / (2.0 * eps);
-            let got = data.sole_jdot_qd(k);
+        let i0 = terms(&model, &mut data, &q, &qd);
+        let ip = terms(&model, &mut dp, &integrate(&model, &q, &(&qd * eps)), &qd);
+        let im = terms(&model, &mut dm, &integrate(&model, &q, &(&qd * -eps)), &qd);
+        for k in 0..2 {
+            let fd = (&ip.j_feet[k] * &qd - &im.j_feet[k] * &qd) / (2.0 * eps);
+            let got = i0.jdot_feet[k];
             assert!((fd - got).norm() < 1e-6 * (1.0 + got.norm()), "foot {k}");
         }
-        for k in 0..model.hands().len() {
-            let fd = (dp.hand_jacobian(k) * &qd - dm.hand_jacobian(k) * &qd) / (2.0 * eps);
-            let got = data.hand_jdot_qd(k);
+        for k in 0..2 {
+            let fd = (&ip.j_hands[k] * &qd - &im.j_hands[k] * &qd) / (2.0 * eps);
+            let got = i0.jdot_hands.fixed_rows::<3>(3 * k).into_owned();
             assert!((fd - got).norm() < 1e-6 * (1.0 + got.norm()), "hand {k}");
         }
         // The CoM velocity is the derivative of the CoM.
@@ -386,13 +398,13 @@ fn bias_vanishes_at_rest_and_is_quadratic_in_velocity() {
     let model = Model::humanoid();
     let mut data = Data::new(&model);
     for (q, qd) in states(&model, 4) {
-        compute_all(&model, &mut data, &q, &DVector::zeros(model.nv()));
+        let inputs = terms(&model, &mut data, &q, &DVector::zeros(model.nv()));
         assert_eq!(data.bias().amax(), 0.0);
         assert_eq!(data.c_b().amax(), 0.0);
         for k in 0..2 {
-            assert_eq!(data.sole_jdot_qd(k).amax(), 0.0);
-            assert_eq!(data.hand_jdot_qd(k).amax(), 0.0);
+            assert_eq!(inputs.jdot_feet[k].amax(), 0.0);
         }
+        assert_eq!(inputs.jdot_hands.amax(), 0.0);
         compute_all(&model, &mut data, &q, &qd);
         let b1 = data.bias().clone();
         assert!(b1.amax() > 1e-3);
@@ -402,31 +414,36 @@ fn bias_vanishes_at_rest_and_is_quadratic_in_velocity() {
 }
 
 #[test]
-fn p_c_and_stacked_joint_part_come_from_the_sole_jacobians() {
+fn p_c_comes_from_the_sole_jacobians() {
     let model = Model::humanoid();
     let mut data = Data::new(&model);
+    let mut full = Matrix6xX::zeros(model.nv());
+    let task = Task::humanoid(&model).unwrap();
     for (q, qd) in states(&model, 2) {
-        compute_all(&model, &mut data, &q, &qd);
-        assert_eq!(data.p_c().shape(), (6, 12));
-        assert_eq!(data.contact_jacobian_joints().shape(), (12, 20));
+        let inputs = terms(&model, &mut data, &q, &qd);
         for k in 0..2 {
-            let j = data.sole_jacobian(k);
+            let j = &inputs.j_feet[k];
             assert_eq!(
-                data.p_c().columns(6 * k, 6).into_owned(),
+                inputs.p_c.columns(6 * k, 6).into_owned(),
                 j.columns(0, 6).transpose()
             );
-            assert_eq!(
-                data.contact_jacobian_joints().rows(6 * k, 6).into_owned(),
-                j.columns(6, 20).into_owned()
+            // The controllers' Jacobian (supporting columns only) is the whole one.
+            frame_jacobian(
+                &model,
+                &data,
+                task.feet[k],
+                ReferenceFrame::Local,
+                &mut full,
             );
+            assert_eq!(j, &full);
         }
         // A wrench on a sole seen at the base equals the transported wrench.
         let f = Force::new(Vector3::new(1.0, -2.0, 30.0), Vector3::new(0.3, 0.1, -0.2));
         let mut stacked = DVector::zeros(12);
         stacked.rows_mut(0, 6).copy_from(&f.to_vector());
-        let base = data.body_placement(0).inv_compose(data.sole_placement(0));
+        let base = data.body_placement(0).inv_compose(&inputs.feet[0]);
         let expect = base.act_force(&f).to_vector();
-        assert!((data.p_c() * stacked - expect).norm() < 1e-12);
+        assert!((inputs.p_c * stacked - expect).norm() < 1e-12);
     }
 }
 

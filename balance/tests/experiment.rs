@@ -1,12 +1,20 @@
-//! The CoM-shift experiment, short: every row once over the whole 3 s motion with the
-//! default weights (no repeated timing runs), checking that each controller balances the
-//! robot and that every QP answer satisfies KKT (checked here, independently of qp-dual's own
-//! verification).
+//! The CoM-shift experiment, short: every row once over the whole motion with the default
+//! weights (no repeated timing runs), on the paper's robot and on TALOS, checking that each
+//! controller balances the robot and that every QP answer satisfies KKT (checked here,
+//! independently of qp-dual's own verification).
 
-use balance::controllers::QpController;
+use balance::controllers::QpStage;
 use balance::experiment::{run_row_with, Config, Row, RowResult, Simulation, StepRecord};
-use balance::Model;
-use qp_dual::{Problem, Solution};
+use balance::{Formulation, Robot, RobotSpec};
+use qp_dual::Problem;
+
+/// The answer of a QP stage.
+struct Answer<'a> {
+    x: &'a [f64],
+    y_eq: &'a [f64],
+    y_ineq: &'a [f64],
+    y_bounds: &'a [f64],
+}
 
 /// `|x|_inf` tolerance scaled by the size of the terms.
 fn close(residual: f64, scale: f64, rel: f64) -> bool {
@@ -16,7 +24,7 @@ fn close(residual: f64, scale: f64, rel: f64) -> bool {
 /// An independent KKT check of a QP answer (qp-json.md's sign convention):
 /// stationarity `P x + q + A'y_eq + C'y_ineq + y_bounds = 0`, primal feasibility, the signs of
 /// the multipliers and complementarity. Returns a description of the first failure.
-fn kkt(pb: &Problem, s: &Solution) -> Result<(), String> {
+fn kkt(pb: &Problem, s: &Answer) -> Result<(), String> {
     let n = pb.n;
     let me = pb.b.len();
     let mi = pb.l.len();
@@ -110,31 +118,53 @@ fn kkt(pb: &Problem, s: &Solution) -> Result<(), String> {
     Ok(())
 }
 
-fn check_qp(name: &str, t: f64, c: &dyn QpController) {
-    if let Err(e) = kkt(&c.problem(), &c.solution()) {
-        panic!("{name} at t = {t:.2}: KKT fails: {e}");
+fn check_qp(t: f64, c: &QpStage) {
+    let answer = Answer {
+        x: c.x(),
+        y_eq: c.y_eq(),
+        y_ineq: c.y_ineq(),
+        y_bounds: c.y_bounds(),
+    };
+    if let Err(e) = kkt(&c.problem(), &answer) {
+        panic!("{} at t = {t:.2}: KKT fails: {e}", c.name());
     }
 }
 
-fn run(row: Row) -> RowResult {
-    let model = Model::humanoid();
-    let config = Config::default_for(&model);
+fn talos() -> Robot {
+    RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/talos/talos.toml"
+    ))
+    .unwrap()
+    .load()
+    .unwrap()
+}
+
+/// The experiment's configuration; in a debug build (the test profile) TALOS's run is
+/// shortened (the shift over 1 s, held to 1.5 s) to keep the suite fast.
+fn config(robot: &Robot, short: bool) -> Config {
+    let mut config = Config::default_for(&robot.model, &robot.task);
+    config.motion.shift.y = robot.shift;
+    if short && cfg!(debug_assertions) {
+        config.motion.duration = 1.0;
+        config.duration = 1.5;
+    }
+    config
+}
+
+fn run(robot: &Robot, config: &Config, row: Row) -> RowResult {
+    let (model, task) = (&robot.model, &robot.task);
     let mut checked = 0usize;
     let result = run_row_with(
-        &model,
-        &config,
+        model,
+        task,
+        &robot.posture,
+        config,
         row,
         1,
         &mut |sim: &Simulation, rec: &StepRecord| {
-            match row {
-                Row::QpPinv => check_qp("FO-QP", rec.t, &sim.fo_qp),
-                Row::PinvQp => check_qp("MO-QP", rec.t, &sim.mo_qp),
-                Row::QpQp => {
-                    check_qp("FO-QP", rec.t, &sim.fo_qp);
-                    check_qp("MO-QP", rec.t, &sim.mo_qp);
-                }
-                Row::NonSequential => check_qp("non-sequential QP", rec.t, &sim.nonseq),
-                Row::PinvPinv => {}
+            for qp in sim.controller.qps() {
+                check_qp(rec.t, qp);
             }
             checked += 1;
         },
@@ -180,16 +210,28 @@ fn run(row: Row) -> RowResult {
             m.friction_violation_max_n
         );
     }
-    // The CoM really moved: the load went to the left foot.
+    // The CoM really moved: the load went to the left foot. Were the soles points, the
+    // normal forces' difference over their sum would be the CoM's offset over half the feet's
+    // distance; the wrench QP also moves each sole's CoP (on TALOS's large soles it takes
+    // most of the shift that way: the hips' torques cost more than the ankles'), so ask for
+    // a tenth of that.
     let last = result.records.last().unwrap();
+    let d = (result.records[0].com.y - last.com.y).abs();
+    let half = {
+        let sim = Simulation::new(model, task, &robot.posture, *config, row).unwrap();
+        let f = &sim.controller.inputs().feet;
+        0.5 * (f[1].translation - f[0].translation).norm()
+    };
+    let (fr, fl) = (last.wrench[2], last.wrench[8]);
+    let share = (fl - fr) / (fl + fr);
     assert!(
-        last.wrench[2] < 0.5 * last.wrench[8],
-        "row {n}: load did not move to the left foot"
+        share > 0.1 * d / half,
+        "row {n}: the load did not move to the left foot (share {share}, CoM moved {d} m)"
     );
     // Rows with a wrench QP keep each CoP inside its sole (the CoP cost with the per-foot
     // nominal normal force does that without the cone rows).
     if row.wrench_qp() {
-        let sole = model.sole_geometry();
+        let sole = task.sole;
         for r in &result.records {
             for c in r.cop {
                 assert!(
@@ -203,25 +245,71 @@ fn run(row: Row) -> RowResult {
     result
 }
 
+fn humanoid_row(row: Row) -> RowResult {
+    let robot = Robot::humanoid().unwrap();
+    run(&robot, &config(&robot, false), row)
+}
+
 #[test]
 fn row1_pinv_pinv() {
-    run(Row::PinvPinv);
+    humanoid_row(Row::PinvPinv);
 }
 
 #[test]
 fn row2_qp_pinv() {
-    run(Row::QpPinv);
+    humanoid_row(Row::QpPinv);
 }
 
 #[test]
 fn row3_pinv_qp() {
-    run(Row::PinvQp);
+    humanoid_row(Row::PinvQp);
+}
+
+#[test]
+fn talos_rows_1_to_3() {
+    let robot = talos();
+    let config = config(&robot, true);
+    for row in [Row::PinvPinv, Row::QpPinv, Row::PinvQp] {
+        run(&robot, &config, row);
+    }
+}
+
+#[test]
+fn talos_rows_4_and_5() {
+    let robot = talos();
+    let config = config(&robot, true);
+    let r4 = run(&robot, &config, Row::QpQp);
+    let r5 = run(&robot, &config, Row::NonSequential);
+    assert!((r4.final_com - r5.final_com).norm() < 1e-4);
+}
+
+#[test]
+fn the_papers_formulation_runs_the_same_experiment() {
+    // The structured formulation is the default; the paper's gives the same motion.
+    let robot = Robot::humanoid().unwrap();
+    let mut paper = config(&robot, false);
+    paper.duration = 1.0;
+    let mut structured = paper;
+    paper.formulation = Formulation::Paper;
+    structured.formulation = Formulation::Structured;
+    for row in [Row::PinvPinv, Row::QpQp] {
+        let (model, task) = (&robot.model, &robot.task);
+        let a = balance::experiment::run_row(model, task, &robot.posture, &paper, row, 1).unwrap();
+        let b =
+            balance::experiment::run_row(model, task, &robot.posture, &structured, row, 1).unwrap();
+        let dq = (&a.final_q - &b.final_q).amax();
+        assert!(
+            dq < 1e-9,
+            "row {}: the formulations end {dq} apart",
+            row.number()
+        );
+    }
 }
 
 #[test]
 fn rows4_and_5_qp_end_in_nearly_the_same_posture() {
-    let r4 = run(Row::QpQp);
-    let r5 = run(Row::NonSequential);
+    let r4 = humanoid_row(Row::QpQp);
+    let r5 = humanoid_row(Row::NonSequential);
     let dq = (&r4.final_q - &r5.final_q).amax();
     assert!(dq < 1e-3, "rows 4 and 5 end {dq} apart in q");
     assert!((r4.final_com - r5.final_com).norm() < 1e-4);
@@ -231,9 +319,11 @@ fn rows4_and_5_qp_end_in_nearly_the_same_posture() {
 fn the_paper_weights_run_and_are_reported_as_they_are() {
     // W_theta = I: the MO-QP rows trade momentum tracking for joint accelerations (balance.md
     // sec. 4); they still keep the feet and the friction rows.
-    let model = Model::humanoid();
-    let config = Config::paper_for(&model);
-    let r = balance::experiment::run_row(&model, &config, Row::QpQp, 1).unwrap();
+    let robot = Robot::humanoid().unwrap();
+    let (model, task) = (&robot.model, &robot.task);
+    let config = Config::paper_for(model, task);
+    let r =
+        balance::experiment::run_row(model, task, &robot.posture, &config, Row::QpQp, 1).unwrap();
     assert!(r.metrics.foot_drift_max_m < 1e-4);
     assert!(r.metrics.friction_violation_max_n < 1e-6);
     assert!(
@@ -245,47 +335,69 @@ fn the_paper_weights_run_and_are_reported_as_they_are() {
 #[test]
 fn the_cone_and_a_minimum_normal_force_are_options() {
     use balance::contact::ContactModel;
-    use balance::controllers::{FoQp, NonSequential};
-    let model = Model::humanoid();
-    let config = Config::default_for(&model);
-    let mut sim = Simulation::new(&model, config).unwrap();
-    for _ in 0..100 {
-        sim.step(Row::QpQp).unwrap();
+    let robot = Robot::humanoid().unwrap();
+    let (model, task) = (&robot.model, &robot.task);
+    let mut config = Config::default_for(model, task);
+    config.duration = 1.0;
+    let fmin = 5.0;
+    config.contact = ContactModel {
+        mu: 0.5,
+        cone: true,
+        min_normal_force: Some(fmin),
+    };
+    for formulation in [Formulation::Structured, Formulation::Paper] {
+        config.formulation = formulation;
+        for row in [Row::QpQp, Row::NonSequential] {
+            let r = run_row_with(
+                model,
+                task,
+                &robot.posture,
+                &config,
+                row,
+                1,
+                &mut |sim: &Simulation, rec: &StepRecord| {
+                    for qp in sim.controller.qps() {
+                        check_qp(rec.t, qp);
+                    }
+                    let f = sim.controller.wrench();
+                    assert!(f[2] >= fmin - 1e-9 && f[8] >= fmin - 1e-9);
+                    for k in 0..2 {
+                        let v = config
+                            .contact
+                            .cone_violation(&task.sole, &f.as_slice()[6 * k..6 * k + 6]);
+                        assert!(v < 1e-9, "cone violated by {v}");
+                    }
+                },
+            )
+            .unwrap();
+            assert!(r.metrics.foot_drift_max_m < 1e-4);
+        }
     }
-    let mut contact = ContactModel::new(0.5, model.sole_geometry());
-    contact.min_normal_force = Some(5.0);
-    let mut cone = FoQp::<32>::new(config.weights, &contact);
-    cone.solve(&sim.inputs, &sim.targets).unwrap();
-    check_qp("FO-QP cone", sim.t, &cone);
-    let f = cone.wrench();
-    assert!(f[2] >= 5.0 - 1e-9 && f[8] >= 5.0 - 1e-9);
-    for k in 0..2 {
-        assert!(contact.cone_violation(&f.as_slice()[6 * k..6 * k + 6]) < 1e-9);
-    }
-    let mut ns = NonSequential::<32>::new(config.weights, &contact);
-    ns.solve(&sim.inputs, &sim.targets).unwrap();
-    check_qp("non-sequential cone", sim.t, &ns);
 }
 
 #[test]
 fn the_report_writes_json_csv_svg_and_qp_dumps() {
     use balance::report;
-    let model = Model::humanoid();
-    let mut config = Config::default_for(&model);
+    let robot = Robot::humanoid().unwrap();
+    let (model, task) = (&robot.model, &robot.task);
+    let mut config = Config::default_for(model, task);
     config.duration = 0.3;
     let mut dump = None;
     let mut results = Vec::new();
     for row in Row::ALL {
-        let r = run_row_with(&model, &config, row, 2, &mut |sim, _| {
-            if row == Row::NonSequential {
-                dump = Some(qp_dual::json::problem_with_solution_to_json(
-                    &sim.nonseq.problem(),
-                    Some("ns"),
-                    None,
-                    &sim.nonseq.solution(),
-                ));
-            }
-        })
+        let r = run_row_with(
+            model,
+            task,
+            &robot.posture,
+            &config,
+            row,
+            2,
+            &mut |sim, _| {
+                if row == Row::NonSequential {
+                    dump = sim.controller.qps().next().map(|q| q.to_json("ns"));
+                }
+            },
+        )
         .unwrap();
         results.push(r);
     }
@@ -315,7 +427,7 @@ fn the_report_writes_json_csv_svg_and_qp_dumps() {
     report::write_csv(&dir, &results).unwrap();
     let csv = std::fs::read_to_string(dir.join("row4.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + config.steps());
-    report::write_plots(&dir, &results, &model.sole_geometry()).unwrap();
+    report::write_plots(&dir, &results, &task.sole).unwrap();
     let svg = std::fs::read_to_string(dir.join("com_y.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("<text"));
     std::fs::remove_dir_all(&dir).ok();

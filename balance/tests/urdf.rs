@@ -38,17 +38,17 @@ fn a_users_urdf_loads_and_computes() {
     let model = Model::from_urdf_str(&arm()).unwrap();
     assert_eq!(model.nv(), 8);
     assert_eq!(model.joint_names(), ["shoulder", "elbow"]);
-    assert!(model.feet().is_empty() && model.hands().is_empty());
-    let model = model.with_end_effectors(&["tool"], &["lower"]).unwrap();
     let mut data = Data::new(&model);
     let mut q = model.neutral();
     q[7] = 0.4;
     q[8] = -0.9;
     let qd = DVector::from_fn(8, |i, _| 0.1 * i as f64 - 0.3);
     compute_all(&model, &mut data, &q, &qd);
-    assert_eq!(data.sole_jacobian(0).shape(), (6, 8));
-    assert_eq!(data.p_c().shape(), (6, 6));
-    assert_eq!(data.hand_jacobian(0).shape(), (3, 8));
+    let mut j = nalgebra::Matrix6xX::zeros(8);
+    let tool = model.frame_id("tool").unwrap();
+    balance::frame_jacobian(&model, &data, tool, balance::ReferenceFrame::Local, &mut j);
+    // The tool moves with both joints: every column is used.
+    assert!((0..8).all(|c| j.column(c).amax() > 0.0));
     let m = crba(&model, &mut data, &q).clone();
     compute_all(&model, &mut data, &q, &qd);
     let qdd = DVector::from_element(8, 0.7);
@@ -57,7 +57,7 @@ fn a_users_urdf_loads_and_computes() {
     assert!((lhs - tau).norm() < 1e-10);
     assert!((model.total_mass() - 3.0).abs() < 1e-15);
     assert!(matches!(
-        model.with_end_effectors(&["nope"], &[]),
+        model.frame_id("nope"),
         Err(ModelError::UnknownFrame(n)) if n == "nope"
     ));
 }
@@ -81,7 +81,8 @@ fn fixed_links_with_mass_are_welded_to_their_parent() {
 }
 
 #[test]
-fn missing_inertial_on_a_fixed_frame_is_fine_but_on_a_moving_link_is_an_error() {
+fn massless_links_have_zero_mass_unless_the_mass_matrix_is_singular() {
+    // A moving link without <inertial> at the end of the tree moves no mass: M is singular.
     let bad = robot(&format!(
         "{}<link name=\"upper\"/>{}",
         link("base"),
@@ -90,11 +91,26 @@ fn missing_inertial_on_a_fixed_frame_is_fine_but_on_a_moving_link_is_an_error() 
     let err = Model::from_urdf_str(&bad).unwrap_err();
     assert_eq!(
         err,
-        ModelError::MissingInertial {
-            link: "upper".into()
+        ModelError::SingularMassMatrix {
+            joint: "joint \"shoulder\"".into()
         }
     );
-    assert!(err.to_string().contains("upper"));
+    assert!(err.to_string().contains("shoulder"));
+    // A massless link between massive ones is accepted with zero mass (as Pinocchio does):
+    // the elbow's link carries the mass of the forearm welded below it.
+    let middle = robot(&format!(
+        "{}<link name=\"upper\"/>{}{}{}",
+        link("base"),
+        link("lower"),
+        joint("shoulder", "revolute", "base", "upper"),
+        joint("elbow", "continuous", "upper", "lower"),
+    ));
+    let model = Model::from_urdf_str(&middle).unwrap();
+    assert_eq!(model.bodies()[1].inertia().mass, 0.0);
+    assert!((model.total_mass() - 2.0).abs() < 1e-15);
+    let mut data = Data::new(&model);
+    let m = crba(&model, &mut data, &model.neutral()).clone();
+    assert!(m.cholesky().is_some());
     // A massless dummy root welded to a massive link is accepted.
     let dummy_root = robot(&format!(
         "<link name=\"root\"/>{}{}",
@@ -102,6 +118,16 @@ fn missing_inertial_on_a_fixed_frame_is_fine_but_on_a_moving_link_is_an_error() 
         joint("root_fixed", "fixed", "root", "pelvis")
     ));
     assert!(Model::from_urdf_str(&dummy_root).is_ok());
+    // Limits are read, and lower > upper is refused.
+    let limits = robot(&format!(
+        "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 1 0\"/><limit lower=\"1\" upper=\"-1\"/></joint>",
+        link("a"),
+        link("b")
+    ));
+    assert!(matches!(
+        Model::from_urdf_str(&limits),
+        Err(ModelError::InvalidLimits { joint, .. }) if joint == "j"
+    ));
 }
 
 fn err(text: &str) -> ModelError {

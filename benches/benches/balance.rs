@@ -1,13 +1,13 @@
 //! The balance QPs of the CoM-shift experiment, taken from a real run (the state at t = 1 s,
-//! mid-shift), qp-dual against clarabel on exactly the same problem, plus the pseudo-inverse
-//! controllers and the whole control step.
+//! mid-shift), qp-dual against clarabel on exactly the same problem, plus the controllers
+//! and the whole control step, on the paper's robot and on TALOS (32 joints).
 //!
-//! - `qp-dual cold`: a complete cold solve of the problem as the controller built it
-//!   (factorization of `P` included, no warm start), the figure that compares with clarabel.
-//! - `controller`: the controller's formulate + solve as the experiment runs it (warm active
-//!   set where the controller uses one).
+//! - `qp-dual cold`: a complete cold solve of the problem as the controller built it, by the
+//!   runtime-sized `DynSolver` (the figure that compares with clarabel).
+//! - `controller`: the controller's formulate + solve as the experiment runs it.
 //! - `clarabel`: setup + solve (clarabel has to see the data), default settings.
-//! - `control step`: dynamics + references + FO + MO at the same state (no integration).
+//! - `control step`: update (dynamics, task terms, stabilizer) + FO + MO at the same state
+//!   (no integration).
 //!
 //! Run: `CARGO_TARGET_DIR=target-bench cargo bench -p benches --bench balance`
 
@@ -15,20 +15,33 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use balance::experiment::{Config, Row, Simulation};
-use balance::Model;
+use balance::{Robot, RobotSpec};
 use benches::{clarabel_settings, QpData, Shape};
 use criterion::{criterion_group, criterion_main, Criterion};
-use qp_dual::{FixedProblem, FixedSolver, Problem};
+use qp_dual::{DynSolver, Problem};
 
-/// The simulation of `row` after 1 s, with the controllers holding the problems of t = 1 s.
-fn state_at_1s(row: Row) -> Box<Simulation> {
-    let model = Model::humanoid();
-    let config = Config::default_for(&model);
-    let mut sim = Simulation::new(&model, config).expect("humanoid");
+fn robots() -> Vec<(&'static str, Robot)> {
+    let talos = RobotSpec::from_toml_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../balance/models/talos/talos.toml"
+    ))
+    .and_then(|s| s.load())
+    .expect("the vendored TALOS");
+    vec![
+        ("humanoid", Robot::humanoid().expect("humanoid")),
+        ("talos", talos),
+    ]
+}
+
+/// The simulation of `row` after 1 s, with the controller holding the problems of t = 1 s.
+fn state_at_1s(robot: &Robot, row: Row) -> Simulation {
+    let config = Config::default_for(&robot.model, &robot.task);
+    let mut sim = Simulation::new(&robot.model, &robot.task, &robot.posture, config, row)
+        .expect("the controller");
     for _ in 0..100 {
-        sim.step(row).expect("the experiment runs");
+        sim.step().expect("the experiment runs");
     }
-    sim.control(row).expect("the experiment runs");
+    sim.control().expect("the experiment runs");
     sim
 }
 
@@ -69,16 +82,15 @@ fn qp_data(p: &Problem) -> QpData {
     }
 }
 
-fn compare<const N: usize, const ME: usize, const MI: usize>(
-    c: &mut Criterion,
-    name: &str,
-    qp: &FixedProblem<N, ME, MI>,
-) {
-    let mut solver = Box::new(FixedSolver::<N, ME, MI>::new());
-    let ours = solver.solve(qp).expect("qp-dual solves the balance QP");
+fn compare(c: &mut Criterion, name: &str, problem: &Problem) {
+    let (n, me, mi) = (problem.n, problem.b.len(), problem.l.len());
+    let mut solver = DynSolver::new(n, me, mi);
+    let ours = solver
+        .solve(problem)
+        .expect("qp-dual solves the balance QP");
     let (obj, it) = (ours.objective, ours.iterations);
     let x: Vec<f64> = ours.x.to_vec();
-    let data = qp_data(&qp.as_problem());
+    let data = qp_data(problem);
     let cq = data.clarabel();
     let settings = clarabel_settings();
     let cs = cq.solve(&settings);
@@ -93,7 +105,7 @@ fn compare<const N: usize, const ME: usize, const MI: usize>(
     );
     let mut g = c.benchmark_group(name);
     g.bench_function("qp-dual cold", |b| {
-        b.iter(|| black_box(solver.solve(black_box(qp)).map(|s| s.objective).ok()))
+        b.iter(|| black_box(solver.solve(black_box(problem)).map(|s| s.objective).ok()))
     });
     g.bench_function("clarabel", |b| {
         b.iter(|| black_box(cq.solve(black_box(&settings)).solution.obj_val))
@@ -102,49 +114,50 @@ fn compare<const N: usize, const ME: usize, const MI: usize>(
 }
 
 fn bench(c: &mut Criterion) {
-    let mut seq = state_at_1s(Row::QpQp);
-    let mut ns = state_at_1s(Row::NonSequential);
-    compare(c, "FO-QP (16) 12/6/8", seq.fo_qp.fixed_problem());
-    compare(c, "MO-QP (17) 26/18/0", seq.mo_qp.fixed_problem());
-    compare(c, "non-sequential 38/24/8", ns.nonseq.fixed_problem());
+    for (robot_name, robot) in robots() {
+        let seq = state_at_1s(&robot, Row::QpQp);
+        let ns = state_at_1s(&robot, Row::NonSequential);
+        for qp in seq.controller.qps().chain(ns.controller.qps()) {
+            let (n, me, mi) = qp.dims();
+            let name = format!("{robot_name} {} {n}/{me}/{mi}", qp.name());
+            compare(c, &name, &qp.problem());
+        }
+        let mut g = c.benchmark_group(format!("{robot_name} controllers (formulate + solve)"));
+        for (label, row, force) in [
+            ("FO-QP", Row::QpQp, true),
+            ("FO-pinv", Row::PinvPinv, true),
+            ("MO-QP", Row::QpQp, false),
+            ("MO-pinv", Row::PinvPinv, false),
+            ("non-sequential", Row::NonSequential, true),
+        ] {
+            let mut sim = state_at_1s(&robot, row);
+            g.bench_function(label, |b| {
+                b.iter(|| {
+                    let ctl = &mut sim.controller;
+                    black_box(
+                        if force {
+                            ctl.solve_forces()
+                        } else {
+                            ctl.solve_motion()
+                        }
+                        .is_ok(),
+                    )
+                })
+            });
+        }
+        g.finish();
 
-    let mut g = c.benchmark_group("controllers (formulate + solve)");
-    {
-        let s = &mut *seq;
-        g.bench_function("FO-QP", |b| {
-            b.iter(|| black_box(s.fo_qp.solve(&s.inputs, &s.targets).is_ok()))
-        });
-        g.bench_function("FO-pinv", |b| {
-            b.iter(|| black_box(s.fo_pinv.solve(&s.inputs, &s.targets).is_ok()))
-        });
-        let f = *s.fo_qp.wrench();
-        g.bench_function("MO-QP", |b| {
-            b.iter(|| black_box(s.mo_qp.solve(&s.inputs, &s.targets, &f).is_ok()))
-        });
-        g.bench_function("MO-pinv", |b| {
-            b.iter(|| black_box(s.mo_pinv.solve(&s.inputs, &s.targets, &f).is_ok()))
-        });
+        let mut g = c.benchmark_group(format!(
+            "{robot_name} control step (dynamics + references + FO + MO)"
+        ));
+        for row in Row::ALL {
+            let mut sim = state_at_1s(&robot, row);
+            g.bench_function(format!("row {}", row.number()), |b| {
+                b.iter(|| black_box(sim.control().map(|t| t.fo_ns).ok()))
+            });
+        }
+        g.finish();
     }
-    {
-        let s = &mut *ns;
-        g.bench_function("non-sequential", |b| {
-            b.iter(|| black_box(s.nonseq.solve(&s.inputs, &s.targets).is_ok()))
-        });
-    }
-    g.finish();
-
-    let mut g = c.benchmark_group("control step (dynamics + references + FO + MO)");
-    for (label, row) in [
-        ("row 1 pinv + pinv", Row::PinvPinv),
-        ("row 4 QP + QP", Row::QpQp),
-        ("row 5 one QP", Row::NonSequential),
-    ] {
-        let mut sim = state_at_1s(row);
-        g.bench_function(label, |b| {
-            b.iter(|| black_box(sim.control(row).map(|t| t.1).ok()))
-        });
-    }
-    g.finish();
 }
 
 criterion_group! {

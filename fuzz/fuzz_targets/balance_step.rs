@@ -1,7 +1,7 @@
 //! Bytes -> a robot state (joint angles, base pose, velocities; sane, extreme or NaN) and
 //! references (time, CoM shift) -> `balance::compute_all` and one to three control steps of
-//! one of the five rows (`Simulation::step`: dynamics, references, FO and MO controllers,
-//! integration).
+//! one of the five rows, in either formulation (`Simulation::step`: dynamics, references, FO
+//! and MO controllers, integration).
 //!
 //! Always: no panic. For a sane state (finite, angles within a few radians, velocities
 //! within +-20, a non-degenerate base quaternion, a sane reference): the dynamics are finite,
@@ -10,15 +10,16 @@
 
 use std::sync::OnceLock;
 
+use balance::controllers::Inputs;
 use balance::experiment::{Config, Row, Simulation};
-use balance::{compute_all, Data, Model};
+use balance::{compute_all, Data, Formulation, Robot};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{DVector, Vector3};
 use qp_dual_fuzz::gen::{self, Bytes, Mode};
 
-fn model() -> &'static Model {
-    static MODEL: OnceLock<Model> = OnceLock::new();
-    MODEL.get_or_init(Model::humanoid)
+fn robot() -> &'static Robot {
+    static ROBOT: OnceLock<Robot> = OnceLock::new();
+    ROBOT.get_or_init(|| Robot::humanoid().expect("the paper's robot"))
 }
 
 fn all_finite<'a>(v: impl IntoIterator<Item = &'a f64>) -> bool {
@@ -26,9 +27,15 @@ fn all_finite<'a>(v: impl IntoIterator<Item = &'a f64>) -> bool {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let model = model();
+    let robot = robot();
+    let (model, task) = (&robot.model, &robot.task);
     let mut b = Bytes::new(data);
     let row = Row::ALL[b.below(5)];
+    let formulation = if b.bool() {
+        Formulation::Structured
+    } else {
+        Formulation::Paper
+    };
     // 0..=3: sane; 4..=5: extreme finite values; 6: anything (NaN, inf).
     let regime = b.below(7);
     let sane = regime <= 3;
@@ -44,7 +51,10 @@ fuzz_target!(|data: &[u8]| {
         }
     };
 
-    let mut sim = Simulation::new(model, Config::default_for(model)).expect("humanoid");
+    let mut config = Config::default_for(model, task);
+    config.formulation = formulation;
+    let mut sim =
+        Simulation::new(model, task, &robot.posture, config, row).expect("the controller");
     let nq = model.nq();
     let nv = model.nv();
     let mut q: DVector<f64> = sim.q.clone();
@@ -80,20 +90,20 @@ fuzz_target!(|data: &[u8]| {
     // The dynamics on their own.
     let mut dyn_data = Data::new(model);
     compute_all(model, &mut dyn_data, &q, &qd);
+    let mut terms = Inputs::new(model, task);
+    terms.fill(model, &dyn_data, task, &q, &qd);
     if sane {
         let finite = all_finite(dyn_data.a_b().iter())
             && all_finite(dyn_data.c_b().iter())
             && all_finite(dyn_data.g_b().iter())
-            && all_finite(dyn_data.p_c().iter())
+            && all_finite(terms.p_c.iter())
             && all_finite(dyn_data.com().iter())
-            && (0..dyn_data.n_feet()).all(|k| {
-                all_finite(dyn_data.sole_jacobian(k).iter())
-                    && all_finite(dyn_data.sole_jdot_qd(k).iter())
+            && (0..2).all(|k| {
+                all_finite(terms.j_feet[k].iter())
+                    && all_finite(terms.jdot_feet[k].iter())
+                    && all_finite(terms.j_hands[k].iter())
             })
-            && (0..dyn_data.n_hands()).all(|k| {
-                all_finite(dyn_data.hand_jacobian(k).iter())
-                    && all_finite(dyn_data.hand_jdot_qd(k).iter())
-            });
+            && all_finite(terms.jdot_hands.iter());
         assert!(
             finite,
             "compute_all: non-finite output for q = {q:?}, qd = {qd:?}"
@@ -108,20 +118,20 @@ fuzz_target!(|data: &[u8]| {
     };
     if b.bool() {
         let s = Vector3::new(draw(&mut b, 0.05), draw(&mut b, 0.05), draw(&mut b, 0.02));
-        sim.reference.motion.shift = s;
+        sim.motion.shift = s;
         let d = draw(&mut b, 3.0).abs();
-        sim.reference.motion.duration = if sane { d + 0.1 } else { d };
+        sim.motion.duration = if sane { d + 0.1 } else { d };
     }
     sim.q.copy_from(&q);
     sim.qd.copy_from(&qd);
 
     let steps = 1 + b.below(3);
     for k in 0..steps {
-        match sim.step(row) {
+        match sim.step() {
             Ok(record) => {
                 if sane {
                     let finite = all_finite(record.wrench.iter())
-                        && all_finite(sim.accel.iter())
+                        && all_finite(sim.controller.qdd().iter())
                         && all_finite(sim.q.iter())
                         && all_finite(sim.qd.iter())
                         && all_finite(record.com.iter());
@@ -130,7 +140,7 @@ fuzz_target!(|data: &[u8]| {
                         "row {row:?} step {k}: Ok but non-finite output: wrench {:?}, \
                          accel {:?}; start q = {q:?}, qd = {qd:?}",
                         record.wrench.as_slice(),
-                        sim.accel.as_slice()
+                        sim.controller.qdd().as_slice()
                     );
                 }
             }

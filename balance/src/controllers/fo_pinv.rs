@@ -36,8 +36,9 @@ impl FoPinv {
         }
     }
 
-    /// Computes the wrenches for this step (never fails: `P_c W^-1 P_c^T` is positive
-    /// definite because each foot's block of `P_c` is an invertible adjoint).
+    /// Computes the wrenches for this step. `P_c W^-1 P_c^T` is positive definite because
+    /// each foot's block of `P_c` is an invertible adjoint, so the factorization fails only
+    /// on a degenerate state (non-finite inputs).
     pub fn solve(&mut self, inputs: &Inputs, targets: &Targets) -> Result<(), ControlError> {
         for k in 0..2 {
             let a = targets.load_share[k].clamp(self.min_share, 1.0);
@@ -53,10 +54,13 @@ impl FoPinv {
             pw.column_mut(c).scale_mut(s);
         }
         let m: Matrix6<f64> = pw * inputs.p_c.transpose();
-        let lambda: Vector6<f64> = match m.cholesky() {
-            Some(ch) => ch.solve(&targets.wrench),
-            None => Vector6::zeros(),
-        };
+        let lambda: Vector6<f64> = m
+            .cholesky()
+            .ok_or(ControlError::Singular {
+                stage: "FO-pinv",
+                what: "P_c W^-1 P_c^T",
+            })?
+            .solve(&targets.wrench);
         self.wrench = pw.transpose() * lambda;
         Ok(())
     }

@@ -1,23 +1,36 @@
-//! The five controllers of Table 3 (balance.md sec. 5), each in its own file:
+//! The five controllers of Table 3 (docs/balance.md, "The controllers"), for any robot with
+//! two feet and two hand points, and the [`BalanceController`] that a control loop calls.
 //!
-//! | type | what | problem |
+//! | type | what | problem (paper's formulation / structured) |
 //! |---|---|---|
-//! | [`FoQp`] | force optimization, QP (16) | `FixedSolver<12, 6, MI>` (MI = 8 pyramid, 32 cone) |
+//! | [`FoQp`] | force optimization, QP (16) | 12 / 6 / 8 or 32; structured 6 / 0 / 8 |
 //! | [`FoPinv`] | force optimization, DCM-weighted pseudo-inverse | 6 x 6 Cholesky |
-//! | [`MoQp`] | motion optimization, QP (17) | `FixedSolver<26, 18, 0>` |
-//! | [`MoPinv`] | motion optimization, task-priority pseudo-inverses (14) | 18 x 18 and 6 x 6 Cholesky |
-//! | [`NonSequential`] | one QP over (F, qdd) | `FixedSolver<38, 24, MI>` |
+//! | [`MoQp`] | motion optimization, QP (17) | nv / 18 / 0; structured 6 + n_rest / 6 / 0 |
+//! | [`MoPinv`] | motion optimization, task-priority pseudo-inverses (14) | (18 x 18) / 6 x 6 blocks |
+//! | [`NonSequential`] | one QP over (F, qdd) | 12 + nv / 24 / 8 or 32 |
 //!
-//! All of them read the same [`Inputs`] (fixed-size copies of the dynamics, filled once per
-//! step by [`Inputs::fill`]) and [`Targets`] (the references of [`crate::reference`]), own
-//! every buffer they need, and write their problem in place: a control step allocates nothing.
+//! All of them read the same [`Inputs`] (the dynamics and the task frames' Jacobians, filled
+//! once per step by [`Inputs::fill`]) and [`Targets`] (what the stabilizer of
+//! [`crate::reference`] asks for), own every buffer they need, and write their problem in
+//! place: a control step allocates nothing. The QPs share one solve stage ([`QpStage`]):
+//! qp-dual's const-generic `FixedSolver` for the sizes of the paper's robot, its
+//! runtime-sized `DynSolver` (one workspace, allocated when the controller is built) for
+//! any other robot.
 //!
-//! They are sized for the paper's robot: 2 feet (12 contact-wrench components), 2 hand points
-//! (6 rows), `NV = 26` velocity coordinates (6 base + 20 joints).
+//! # Two formulations ([`Formulation`])
+//!
+//! - `Paper`: the problems as the paper writes them, over all wrench components and all
+//!   accelerations. Any robot.
+//! - `Structured`: the same problems with the equality constraints eliminated where the
+//!   robot's structure ([`crate::task::Layout`]: each foot moved by 6 joints of its own)
+//!   makes it cheap: the feet's rows are solved for the leg accelerations through the legs'
+//!   6 x 6 blocks (`qdd_leg,k = t_k + T_k qdd_base`), and in FO-QP the wrench equation for the
+//!   left foot's wrench through the left sole's 6 x 6 block of `P_c`. The optimum is the same
+//!   (the tests compare them to rounding); the problems are smaller.
 //!
 //! # Weights ([`Weights`])
 //!
-//! - `c_c = 1/2 F^T J_c W_c J_c^T F` with `W_c = w_c I_20` on the joint torques `J_c^T F`
+//! - `c_c = 1/2 F^T J_c W_c J_c^T F` with `W_c = w_c I` on the joint torques `J_c^T F`
 //!   caused by the wrenches (`J_c` = the joint columns of the sole Jacobians).
 //! - `c_CoP = 1/2 sum_k |e_k|^2 w_p`, `e_k = [m_y + p_x^des f_z, m_x - p_y^des f_z] / f_nom,k`:
 //!   the paper's `e_P = P_P m - r_P^des` with the moment-to-CoP map `P_P` linearized at a
@@ -26,204 +39,176 @@
 //!   share ([`Targets::load_share`]): a half-weight nominal for both feet would let the nearly
 //!   unloaded foot's CoP leave its sole (the CoP is its moment over *its own* normal force).
 //! - `1/2 |A_B qdd + C_B + G_B - P_c F|^2` with `W_SD = w_sd I_6`.
-//! - `1/2 thd_dd^T W_theta thd_dd` with `W_theta = w_theta I_20`.
+//! - `1/2 thd_dd^T W_theta thd_dd` with `W_theta = w_theta I`.
 //! - qp-dual needs `P` positive definite. In FO-QP `P = J_c W_c J_c^T + CoP term` is positive
 //!   definite whenever both legs are non-singular; `regularization * I` (default 1e-9) is added
 //!   to the wrench block so that it stays so at a singular leg. The acceleration block
 //!   `A_B^T W_SD A_B + diag(0, W_theta)` is positive definite because the base block of `A_B`
 //!   (the composite inertia) is.
 //!
-//! [`Weights::default`] uses `W_theta = 1e-4 I` (the paper's `I` makes MO-QP stop ~10 mm short
-//! of the CoM target on a 6 kg robot, balance.md sec. 4); [`Weights::paper`] is as printed.
+//! [`Weights::default_for_mass`] uses `W_theta = 1e-4 I` (the paper's `I` makes MO-QP stop
+//! ~10 mm short of the CoM target on a 6 kg robot); [`Weights::paper_for_mass`] is as printed.
 
+mod balance;
 mod fo_pinv;
 mod fo_qp;
+mod legs;
 mod mo_pinv;
 mod mo_qp;
 mod nonseq;
+mod qp;
 
+pub use balance::{BalanceController, ControllerConfig, Formulation, Row};
 pub use fo_pinv::FoPinv;
 pub use fo_qp::FoQp;
 pub use mo_pinv::{MoPinv, MoPinvGains};
 pub use mo_qp::MoQp;
 pub use nonseq::NonSequential;
+pub use qp::QpStage;
 
-use crate::dynamics::Data;
-use crate::model::{FrameId, Model};
+use crate::dynamics::{
+    frame_acceleration, frame_jacobian_support, point_acceleration, point_jacobian_support, Data,
+    ReferenceFrame,
+};
+use crate::model::Model;
+use crate::spatial::Se3;
+use crate::task::{Task, TaskError};
 use core::fmt;
-use nalgebra::{DVector, SMatrix, SVector, Vector6};
-use qp_dual::{FixedProblem, SolveError};
+use nalgebra::{DVector, Matrix3xX, Matrix6xX, SMatrix, Vector3, Vector6};
+use qp_dual::SolveError;
 
-/// Velocity coordinates of the paper's robot.
-pub const NV: usize = 26;
-/// Joints.
-pub const NJ: usize = 20;
 /// Contact-wrench components (2 feet x 6).
 pub const NF: usize = 12;
 /// Hand rows (2 hands x 3).
 pub const NH: usize = 6;
 
-/// The dynamics one control step needs, as fixed-size copies (see [`crate::dynamics`] for the
-/// conventions).
+/// The dynamics and task terms one control step needs (see [`crate::dynamics`] for the
+/// conventions). Sized for one model and task by [`Inputs::new`].
 #[derive(Clone, Debug)]
 pub struct Inputs {
-    /// `A_B` (6 x 26).
-    pub a_b: SMatrix<f64, 6, NV>,
+    /// `A_B` (6 x nv).
+    pub a_b: Matrix6xX<f64>,
     /// `C_B`.
     pub c_b: Vector6<f64>,
     /// `G_B`.
     pub g_b: Vector6<f64>,
-    /// `P_c` (6 x 12).
+    /// `P_c = [J_R[:, 0:6]^T  J_L[:, 0:6]^T]` (6 x 12).
     pub p_c: SMatrix<f64, 6, NF>,
-    /// Both sole Jacobians stacked (right, left; LOCAL).
-    pub j_feet: SMatrix<f64, NF, NV>,
-    /// The joint part of `j_feet` (12 x 20): the paper's `J_c`.
-    pub j_c: SMatrix<f64, NF, NJ>,
-    /// Both soles' `Jdot qd`.
-    pub jdot_feet: SVector<f64, NF>,
-    /// Both hands' linear Jacobians stacked (world axes).
-    pub j_hands: SMatrix<f64, NH, NV>,
-    /// Both hands' `Jdot qd`.
-    pub jdot_hands: SVector<f64, NH>,
+    /// The sole Jacobians (right, left; LOCAL, 6 x nv; zero outside the base and the joints
+    /// that move the foot).
+    pub j_feet: [Matrix6xX<f64>; 2],
+    /// The soles' `Jdot qd` (LOCAL spatial accelerations at `qdd = 0`).
+    pub jdot_feet: [Vector6<f64>; 2],
+    /// The hands' linear Jacobians (right, left; world axes, 3 x nv).
+    pub j_hands: [Matrix3xX<f64>; 2],
+    /// The hands' `Jdot qd` (classical, world axes), right then left.
+    pub jdot_hands: Vector6<f64>,
     /// The generalized velocity.
-    pub qd: SVector<f64, NV>,
-    /// The joint angles.
-    pub theta: SVector<f64, NJ>,
-    /// Which columns the feet's and hands' Jacobians can touch ([`ChainLayout::of`] the
-    /// model), for the controllers' structured products; `None` (the default) makes them use
-    /// dense products. Must describe the model `fill` is given data of.
-    pub layout: Option<ChainLayout>,
-}
-
-impl Default for Inputs {
-    fn default() -> Self {
-        Inputs {
-            a_b: SMatrix::zeros(),
-            c_b: Vector6::zeros(),
-            g_b: Vector6::zeros(),
-            p_c: SMatrix::zeros(),
-            j_feet: SMatrix::zeros(),
-            j_c: SMatrix::zeros(),
-            jdot_feet: SVector::zeros(),
-            j_hands: SMatrix::zeros(),
-            jdot_hands: SVector::zeros(),
-            qd: SVector::zeros(),
-            theta: SVector::zeros(),
-            layout: None,
-        }
-    }
+    pub qd: DVector<f64>,
+    /// The joint angles, in velocity-column order (`theta[c - 6]` is column `c`'s joint).
+    pub theta: DVector<f64>,
+    /// The sole frames in world.
+    pub feet: [Se3; 2],
+    /// The hand points in world.
+    pub hands: [Vector3<f64>; 2],
+    /// The base in world.
+    pub base: Se3,
+    /// The centre of mass and its velocity (world).
+    pub com: Vector3<f64>,
+    /// The CoM velocity (world).
+    pub com_velocity: Vector3<f64>,
+    /// Total mass (kg).
+    pub mass: f64,
+    /// Gravity's magnitude (m/s^2).
+    pub g: f64,
+    /// Per foot, the bodies whose joints move it (the Jacobian's nonzero joint columns).
+    feet_support: [Vec<usize>; 2],
+    hands_support: [Vec<usize>; 2],
 }
 
 impl Inputs {
-    /// Zeroed inputs with the [`ChainLayout`] of `model` (when it has one).
-    pub fn for_model(model: &Model) -> Self {
+    /// Zeroed inputs for `model` and `task`.
+    pub fn new(model: &Model, task: &Task) -> Self {
+        let nv = model.nv();
+        let support = |f: crate::model::FrameId| model.supporting_bodies(model.frame(f).body());
         Inputs {
-            layout: ChainLayout::of(model),
-            ..Inputs::default()
+            a_b: Matrix6xX::zeros(nv),
+            c_b: Vector6::zeros(),
+            g_b: Vector6::zeros(),
+            p_c: SMatrix::zeros(),
+            j_feet: [Matrix6xX::zeros(nv), Matrix6xX::zeros(nv)],
+            jdot_feet: [Vector6::zeros(); 2],
+            j_hands: [Matrix3xX::zeros(nv), Matrix3xX::zeros(nv)],
+            jdot_hands: Vector6::zeros(),
+            qd: DVector::zeros(nv),
+            theta: DVector::zeros(nv - 6),
+            feet: [Se3::identity(); 2],
+            hands: [Vector3::zeros(); 2],
+            base: Se3::identity(),
+            com: Vector3::zeros(),
+            com_velocity: Vector3::zeros(),
+            mass: model.total_mass(),
+            g: model.gravity().norm(),
+            feet_support: task.feet.map(support),
+            hands_support: task.hands.map(support),
         }
     }
 
-    /// Copies what the controllers need from `data` (after [`crate::compute_all`] at `q`,
-    /// `qd`). Allocates nothing.
-    ///
-    /// # Panics
-    /// If the model is not the paper's shape (26 velocities, 2 feet, 2 hands).
-    pub fn fill(&mut self, data: &Data, q: &DVector<f64>, qd: &DVector<f64>) {
-        assert!(
-            qd.len() == NV && data.n_feet() == 2 && data.n_hands() == 2,
-            "the controllers are sized for 26 velocities, 2 feet and 2 hands"
-        );
+    /// Number of velocity coordinates.
+    pub fn nv(&self) -> usize {
+        self.qd.len()
+    }
+
+    /// Fills the inputs from `data` (after [`crate::compute_all`] at `q`, `qd`) for the task's
+    /// frames. Allocates nothing. `q` and `qd` must have the model's lengths.
+    pub fn fill(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        task: &Task,
+        q: &DVector<f64>,
+        qd: &DVector<f64>,
+    ) {
         self.a_b.copy_from(data.a_b());
         self.c_b = *data.c_b();
         self.g_b = *data.g_b();
-        self.p_c.copy_from(data.p_c());
         for k in 0..2 {
-            self.j_feet
-                .fixed_view_mut::<6, NV>(6 * k, 0)
-                .copy_from(data.sole_jacobian(k));
-            self.jdot_feet
-                .fixed_rows_mut::<6>(6 * k)
-                .copy_from(data.sole_jdot_qd(k));
-            self.j_hands
-                .fixed_view_mut::<3, NV>(3 * k, 0)
-                .copy_from(data.hand_jacobian(k));
+            let foot = task.feet[k];
+            let body = model.frame(foot).body();
+            let omf = *data.frame_placement(foot);
+            frame_jacobian_support(model, data, body, &omf, &mut self.j_feet[k]);
+            self.jdot_feet[k] =
+                frame_acceleration(model, data, foot, ReferenceFrame::Local).to_vector();
+            self.feet[k] = omf;
+            self.p_c
+                .fixed_view_mut::<6, 6>(0, 6 * k)
+                .copy_from(&self.j_feet[k].fixed_view::<6, 6>(0, 0).transpose());
+            let hand = task.hands[k];
+            point_jacobian_support(model, data, hand, &mut self.j_hands[k]);
             self.jdot_hands
                 .fixed_rows_mut::<3>(3 * k)
-                .copy_from(data.hand_jdot_qd(k));
+                .copy_from(&point_acceleration(model, data, hand));
+            self.hands[k] = data.frame_placement(hand).translation;
         }
-        self.j_c.copy_from(&self.j_feet.fixed_view::<NF, NJ>(0, 6));
         self.qd.copy_from(qd);
-        self.theta.copy_from(&q.rows(7, NJ));
+        for b in 1..model.bodies().len() {
+            self.theta[model.idx_v(b) - 6] = q[model.idx_q(b)];
+        }
+        self.base = *data.body_placement(0);
+        self.com = data.com();
+        self.com_velocity = data.com_velocity();
+        self.mass = data.total_mass();
     }
-}
 
-/// The column structure of the paper's robot: each foot's Jacobian touches only the base
-/// columns and the 6 (contiguous) columns of its leg, each hand's only the base and the 4 of
-/// its arm, and the four chains are disjoint. Entries outside these blocks are exactly zero
-/// (the Jacobians are written on the supporting joints only), so products over the blocks are
-/// the dense products with the zero terms left out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ChainLayout {
-    /// First velocity column of each leg (right, left).
-    pub legs: [usize; 2],
-    /// First velocity column of each arm (right, left).
-    pub arms: [usize; 2],
-}
+    /// The bodies whose joints move foot `k` (its sole Jacobian's nonzero joint columns are
+    /// their `idx_v`).
+    pub fn foot_support(&self, k: usize) -> &[usize] {
+        &self.feet_support[k]
+    }
 
-impl ChainLayout {
-    /// Joints of a leg.
-    pub const LEG: usize = 6;
-    /// Joints of an arm.
-    pub const ARM: usize = 4;
-
-    /// The layout of `model` if it has this structure (26 velocities; 2 feet on disjoint
-    /// 6-joint chains and 2 hands on disjoint 4-joint chains from the base), else `None`.
-    pub fn of(model: &Model) -> Option<ChainLayout> {
-        if model.nv() != NV || model.feet().len() != 2 || model.hands().len() != 2 {
-            return None;
-        }
-        let bodies = model.bodies();
-        // The velocity columns of the joints supporting a frame: 5 + body index.
-        let chain = |id: FrameId, len: usize| -> Option<usize> {
-            let mut cols = [0usize; NV];
-            let mut n = 0;
-            let mut b = model.frame(id).body();
-            while b != 0 {
-                if n == len {
-                    return None;
-                }
-                cols[n] = 5 + b;
-                n += 1;
-                b = bodies[b].parent()?;
-            }
-            let cols = &mut cols[..n];
-            cols.sort_unstable();
-            let contiguous = n == len && cols.windows(2).all(|w| w[1] == w[0] + 1);
-            contiguous.then_some(cols[0])
-        };
-        let legs = [
-            chain(model.feet()[0], Self::LEG)?,
-            chain(model.feet()[1], Self::LEG)?,
-        ];
-        let arms = [
-            chain(model.hands()[0], Self::ARM)?,
-            chain(model.hands()[1], Self::ARM)?,
-        ];
-        let mut used = [false; NV];
-        for (start, len) in [
-            (legs[0], Self::LEG),
-            (legs[1], Self::LEG),
-            (arms[0], Self::ARM),
-            (arms[1], Self::ARM),
-        ] {
-            for c in start..start + len {
-                if used[c] {
-                    return None;
-                }
-                used[c] = true;
-            }
-        }
-        Some(ChainLayout { legs, arms })
+    /// The bodies whose joints move hand `k`.
+    pub fn hand_support(&self, k: usize) -> &[usize] {
+        &self.hands_support[k]
     }
 }
 
@@ -236,23 +221,25 @@ pub struct Targets {
     /// `L_B_dot^ref = F_B^ref - G_B`.
     pub momentum_rate: Vector6<f64>,
     /// Desired spatial accelerations of the soles (LOCAL), drift correction included.
-    pub feet_acc: SVector<f64, NF>,
-    /// Desired classical accelerations of the hand points (world axes).
-    pub hands_acc: SVector<f64, NH>,
-    /// Desired joint accelerations of the self-motion (MO-pinv's last level).
-    pub posture_acc: SVector<f64, NJ>,
+    pub feet_acc: [Vector6<f64>; 2],
+    /// Desired classical accelerations of the hand points (world axes), right then left.
+    pub hands_acc: Vector6<f64>,
+    /// Desired joint accelerations of the self-motion (MO-pinv's last level), in
+    /// velocity-column order like [`Inputs::theta`].
+    pub posture_acc: DVector<f64>,
     /// Load share `[right, left]` from the desired CMP (FO-pinv's weights); sums to 1.
     pub load_share: [f64; 2],
 }
 
-impl Default for Targets {
-    fn default() -> Self {
+impl Targets {
+    /// Zero targets for a robot with `nv` velocity coordinates.
+    pub fn new(nv: usize) -> Self {
         Targets {
             wrench: Vector6::zeros(),
             momentum_rate: Vector6::zeros(),
-            feet_acc: SVector::zeros(),
-            hands_acc: SVector::zeros(),
-            posture_acc: SVector::zeros(),
+            feet_acc: [Vector6::zeros(); 2],
+            hands_acc: Vector6::zeros(),
+            posture_acc: DVector::zeros(nv - 6),
             load_share: [0.5, 0.5],
         }
     }
@@ -272,7 +259,7 @@ pub struct Weights {
     pub cop_min_share: f64,
     /// `W_SD = w_sd I_6`.
     pub w_sd: f64,
-    /// `W_theta = w_theta I_20`.
+    /// `W_theta = w_theta I`.
     pub w_theta: f64,
     /// Added to the diagonal of the wrench block of `P` (keeps it positive definite).
     pub regularization: f64,
@@ -301,188 +288,205 @@ impl Weights {
     }
 }
 
-/// A controller whose QP solve failed.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControlError {
-    /// Which controller.
-    pub controller: &'static str,
-    /// What qp-dual said.
-    pub error: SolveError,
+/// Why a controller could not be built or could not compute a step.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// A QP solve failed (qp-dual's reason).
+    Solve {
+        /// Which stage: `"FO-QP"`, `"MO-QP"`, `"non-sequential QP"`.
+        stage: &'static str,
+        /// What qp-dual said.
+        error: SolveError,
+    },
+    /// A factorization failed: a matrix that should be positive definite or invertible was
+    /// not (a singular leg, a degenerate state).
+    Singular {
+        /// Which stage.
+        stage: &'static str,
+        /// Which matrix.
+        what: &'static str,
+    },
+    /// A state vector of the wrong length.
+    InputLength {
+        /// `"q"` or `"qd"`.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The model's.
+        want: usize,
+    },
+    /// A non-finite entry in the state or the references.
+    NotFinite {
+        /// Which input.
+        what: &'static str,
+    },
+    /// The task does not fit the model.
+    Task(TaskError),
+    /// The structured formulation was asked for on a robot without the leg structure.
+    NoLegStructure,
 }
 
 impl fmt::Display for ControlError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.controller, self.error)
+        match self {
+            ControlError::Solve { stage, error } => write!(f, "{stage}: {error}"),
+            ControlError::Singular { stage, what } => write!(
+                f,
+                "{stage}: {what} is singular (a singular leg or a degenerate state)"
+            ),
+            ControlError::InputLength { what, got, want } => {
+                write!(f, "{what} has length {got}, the model needs {want}")
+            }
+            ControlError::NotFinite { what } => write!(f, "{what} has a non-finite entry"),
+            ControlError::Task(e) => write!(f, "{e}"),
+            ControlError::NoLegStructure => write!(
+                f,
+                "the structured formulation needs each foot moved by 6 joints of its own; use Formulation::Paper"
+            ),
+        }
     }
 }
 
 impl std::error::Error for ControlError {}
 
-/// A QP controller's last problem and answer, for checks and dumps.
-pub trait QpController {
-    /// Variables, equality rows, inequality rows.
-    fn dims(&self) -> (usize, usize, usize);
-    /// The last problem, as qp-dual's slice view.
-    fn problem(&self) -> qp_dual::Problem<'_>;
-    /// The last answer.
-    fn solution(&self) -> qp_dual::Solution<'_>;
+/// The joint columns that move each foot, and those that move both: the sparsity of
+/// `J_c J_c^T`.
+#[derive(Clone, Debug)]
+pub(crate) struct FootColumns {
+    pub own: [Vec<usize>; 2],
+    pub shared: Vec<usize>,
 }
 
-/// Writes a fixed-size nalgebra matrix into rows of a `FixedProblem` array block at
-/// `(r0, c0)`.
-#[inline]
-pub(crate) fn write_block<const R: usize, const C: usize, const N: usize>(
-    dst: &mut [[f64; N]],
-    r0: usize,
-    c0: usize,
-    src: &SMatrix<f64, R, C>,
-) {
-    for r in 0..R {
-        let row = &mut dst[r0 + r];
-        for c in 0..C {
-            row[c0 + c] = src[(r, c)];
-        }
+impl FootColumns {
+    pub fn of(inputs: &Inputs, model: &Model) -> Self {
+        let cols = |k: usize| -> Vec<usize> {
+            let mut c: Vec<usize> = inputs
+                .foot_support(k)
+                .iter()
+                .map(|&b| model.idx_v(b))
+                .collect();
+            c.sort_unstable();
+            c
+        };
+        let own = [cols(0), cols(1)];
+        let shared = own[0]
+            .iter()
+            .copied()
+            .filter(|c| own[1].contains(c))
+            .collect();
+        FootColumns { own, shared }
     }
 }
 
-/// Adds the CoP term and the regularization of both feet to the wrench block of `P` at
-/// offset `o` (the CoP residual rows of the module docs with `p^des` = the sole centre).
-pub(crate) fn add_cop_term<const N: usize>(
-    p: &mut [[f64; N]; N],
+/// `P_F = J_c W_c J_c^T + CoP term + reg I` (12 x 12) into `p` (row-major, stride `n`) at
+/// `(o, o)`: entry `(i, j)` is `w_c` times the dot product of the sole Jacobians' rows over
+/// the joints moving both feet of `i` and `j` (all other joint entries are zero).
+pub(crate) fn write_wrench_cost(
+    p: &mut [f64],
+    n: usize,
     o: usize,
+    inputs: &Inputs,
+    cols: &FootColumns,
     w: &Weights,
     targets: &Targets,
 ) {
+    for ki in 0..2 {
+        for kj in 0..2 {
+            let set = if ki == kj {
+                &cols.own[ki]
+            } else {
+                &cols.shared
+            };
+            let (ji, jj) = (&inputs.j_feet[ki], &inputs.j_feet[kj]);
+            for r in 0..6 {
+                for s in 0..6 {
+                    let mut d = 0.0;
+                    for &c in set {
+                        d += ji[(r, c)] * jj[(s, c)];
+                    }
+                    p[(o + 6 * ki + r) * n + o + 6 * kj + s] = d * w.w_c;
+                }
+            }
+        }
+    }
     for k in 0..2 {
         let f_nom = targets.load_share[k].max(w.cop_min_share) * w.cop_force_scale;
         let s = w.w_p / (f_nom * f_nom);
         // r = [m_y + px f_z, m_x - py f_z] with px = py = 0: diagonal on m_x, m_y.
-        p[o + 6 * k + 3][o + 6 * k + 3] += s;
-        p[o + 6 * k + 4][o + 6 * k + 4] += s;
+        for i in [3, 4] {
+            let d = o + 6 * k + i;
+            p[d * n + d] += s;
+        }
     }
     for i in 0..NF {
-        p[o + i][o + i] += w.regularization;
+        p[(o + i) * n + o + i] += w.regularization;
     }
 }
 
-/// `P_F = J_c W_c J_c^T` (12 x 12) into `p` at `(o, o)`: each entry `w_c (J_c J_c^T)_ij` is
-/// one dot product written to both triangles; with a [`ChainLayout`] the feet's blocks
-/// touch disjoint legs, so the off-diagonal blocks are zero and the diagonal ones are sums
-/// over the leg's 6 joints (the same nonzero terms in the same order as the dense sum).
-pub(crate) fn write_torque_term<const N: usize>(
-    p: &mut [[f64; N]; N],
-    o: usize,
-    inputs: &Inputs,
-    w: &Weights,
-) {
-    let jc = inputs.j_c.as_slice(); // 12 x 20 by columns
-    let dot = |i: usize, j: usize, cols: core::ops::Range<usize>| -> f64 {
-        let mut d = 0.0;
-        for c in cols {
-            d += jc[NF * c + i] * jc[NF * c + j];
-        }
-        d * w.w_c
-    };
-    match inputs.layout {
-        Some(layout) => {
-            for k in 0..2 {
-                // Joint columns of leg k in J_c (joint j is velocity column 6 + j).
-                let cols = layout.legs[k] - 6..layout.legs[k] - 6 + ChainLayout::LEG;
-                let (r, other) = (6 * k, 6 * (1 - k));
-                for i in r..r + 6 {
-                    for j in i..r + 6 {
-                        let v = dot(i, j, cols.clone());
-                        p[o + i][o + j] = v;
-                        p[o + j][o + i] = v;
-                    }
-                    for j in other..other + 6 {
-                        p[o + i][o + j] = 0.0;
-                    }
-                }
-            }
-        }
-        None => {
-            for i in 0..NF {
-                for j in i..NF {
-                    let v = dot(i, j, 0..NJ);
-                    p[o + i][o + j] = v;
-                    p[o + j][o + i] = v;
-                }
-            }
-        }
-    }
-}
-
-/// The closed-chain and hand rows `[J_feet; J_hands] qdd = [a_feet - Jdot qd; a_hands - Jdot
-/// qd]` into rows `r0..r0 + 18`, columns `c0..c0 + 26`.
-pub(crate) fn write_motion_rows<const N: usize>(
-    a: &mut [[f64; N]],
-    b: &mut [f64],
-    r0: usize,
-    c0: usize,
-    inputs: &Inputs,
-    targets: &Targets,
-) {
-    for r in 0..NF {
-        let row = &mut a[r0 + r];
-        for c in 0..NV {
-            row[c0 + c] = inputs.j_feet[(r, c)];
-        }
-        b[r0 + r] = targets.feet_acc[r] - inputs.jdot_feet[r];
-    }
-    for r in 0..NH {
-        let row = &mut a[r0 + NF + r];
-        for c in 0..NV {
-            row[c0 + c] = inputs.j_hands[(r, c)];
-        }
-        b[r0 + NF + r] = targets.hands_acc[r] - inputs.jdot_hands[r];
-    }
-}
-
-/// The acceleration block of the cost: `P = A_B^T W_SD A_B + diag(0, W_theta)` at `(o, o)`,
-/// `q = A_B^T W_SD rhs` at `o` (`rhs` = `C_B + G_B - P_c F` or `C_B - L_B_dot^ref`). Row `i`
-/// of `A_B^T A_B` is `sum_r A_B[r, i] A_B[r, :]`, accumulated straight into `P`'s row.
-pub(crate) fn write_motion_cost<const N: usize>(
-    p: &mut [[f64; N]; N],
-    q: &mut [f64; N],
+/// The acceleration block of the cost: `P = w_sd A_B^T A_B + diag(0, w_theta I)` at `(o, o)`,
+/// `q = w_sd A_B^T rhs` at `o` (`rhs` = `C_B + G_B - P_c F` or `C_B - L_B_dot^ref`).
+pub(crate) fn write_motion_cost(
+    p: &mut [f64],
+    q: &mut [f64],
+    n: usize,
     o: usize,
     inputs: &Inputs,
     rhs: &Vector6<f64>,
     w: &Weights,
 ) {
-    // A_B by rows (26 contiguous), so that a row of P is 6 axpys of constant length.
-    let mut rows = [[0.0f64; NV]; 6];
-    for c in 0..NV {
-        for r in 0..6 {
-            rows[r][c] = inputs.a_b[(r, c)];
-        }
-    }
-    for i in 0..NV {
-        let mut acc = [0.0f64; NV];
-        for r in 0..6 {
-            let s = rows[r][i];
-            for j in 0..NV {
-                acc[j] += s * rows[r][j];
+    let nv = inputs.nv();
+    let a = inputs.a_b.as_slice(); // by columns of 6
+    for i in 0..nv {
+        let ai = &a[6 * i..6 * i + 6];
+        let row = &mut p[(o + i) * n + o..(o + i) * n + o + nv];
+        for (j, out) in row.iter_mut().enumerate() {
+            let aj = &a[6 * j..6 * j + 6];
+            let mut d = 0.0;
+            for r in 0..6 {
+                d += ai[r] * aj[r];
             }
-        }
-        let row = &mut p[o + i][o..o + NV];
-        for j in 0..NV {
-            row[j] = acc[j] * w.w_sd;
+            *out = d * w.w_sd;
         }
         let mut d = 0.0;
         for r in 0..6 {
-            d += rows[r][i] * rhs[r];
+            d += ai[r] * rhs[r];
         }
         q[o + i] = d * w.w_sd;
     }
-    for j in 6..NV {
-        p[o + j][o + j] += w.w_theta;
+    for j in 6..nv {
+        p[(o + j) * n + o + j] += w.w_theta;
     }
 }
 
-/// The slice view of a fixed problem (shared by the QP controllers' [`QpController`]).
-pub(crate) fn view<const N: usize, const ME: usize, const MI: usize>(
-    qp: &FixedProblem<N, ME, MI>,
-) -> qp_dual::Problem<'_> {
-    qp.as_problem()
+/// The closed-chain and hand rows `[J_feet; J_hands] qdd = [a_feet - Jdot qd; a_hands -
+/// Jdot qd]` into rows `r0..r0 + 18` of `a` (stride `n`), columns `c0..c0 + nv`.
+pub(crate) fn write_motion_rows(
+    a: &mut [f64],
+    b: &mut [f64],
+    n: usize,
+    r0: usize,
+    c0: usize,
+    inputs: &Inputs,
+    targets: &Targets,
+) {
+    let nv = inputs.nv();
+    for k in 0..2 {
+        for r in 0..6 {
+            let i = r0 + 6 * k + r;
+            let row = &mut a[i * n + c0..i * n + c0 + nv];
+            for (c, out) in row.iter_mut().enumerate() {
+                *out = inputs.j_feet[k][(r, c)];
+            }
+            b[i] = targets.feet_acc[k][r] - inputs.jdot_feet[k][r];
+        }
+        for r in 0..3 {
+            let i = r0 + NF + 3 * k + r;
+            let row = &mut a[i * n + c0..i * n + c0 + nv];
+            for (c, out) in row.iter_mut().enumerate() {
+                *out = inputs.j_hands[k][(r, c)];
+            }
+            b[i] = targets.hands_acc[3 * k + r] - inputs.jdot_hands[3 * k + r];
+        }
+    }
 }

@@ -1,4 +1,4 @@
-//! The non-sequential controller: one QP over `x = (F, qdd)` (38 variables).
+//! The non-sequential controller: one QP over `x = (F, qdd)` (12 + nv variables).
 //!
 //! ```text
 //! min_x  c_c(F) + c_CoP(F) + 1/2 |A_B qdd + C_B - L_B_dot^ref|^2_{W_SD}
@@ -10,93 +10,102 @@
 //! ```
 //!
 //! Here the momentum equation is hard and the desired wrench soft (the reverse of FO-QP +
-//! MO-QP).
+//! MO-QP). It is solved in the paper's formulation for every robot (it is already more than
+//! ten times faster than the paper's figure).
 
+use super::qp::QpStage;
 use super::{
-    add_cop_term, view, write_motion_cost, write_motion_rows, write_torque_term, ControlError,
-    Inputs, QpController, Targets, Weights, NF, NV,
+    write_motion_cost, write_motion_rows, write_wrench_cost, ControlError, FootColumns, Inputs,
+    Targets, Weights, NF,
 };
 use crate::contact::ContactModel;
-use nalgebra::{SVector, Vector6};
-use qp_dual::{FixedProblem, FixedSolver, InitialActiveSet, WarmStart};
+use crate::model::Model;
+use crate::task::Task;
+use nalgebra::{DVector, SVector, Vector6};
 
-/// Variables of the non-sequential QP.
-pub const N_ALL: usize = NF + NV;
+const STAGE: &str = "non-sequential QP";
 
-/// The one-QP controller on `FixedSolver<38, 24, MI>` (`MI` = 8 pyramid, 32 cone).
-#[derive(Clone, Debug)]
-pub struct NonSequential<const MI: usize> {
-    qp: FixedProblem<N_ALL, 24, MI>,
-    solver: FixedSolver<N_ALL, 24, MI>,
+/// The one-QP controller (module docs).
+#[derive(Debug)]
+pub struct NonSequential {
+    qp: QpStage,
     weights: Weights,
+    cols: FootColumns,
     wrench: SVector<f64, NF>,
-    qdd: SVector<f64, NV>,
-    iterations: usize,
-    /// Start each solve from the previous active set.
-    pub warm_start: bool,
+    qdd: DVector<f64>,
 }
 
-impl<const MI: usize> NonSequential<MI> {
-    pub fn new(weights: Weights, contact: &ContactModel) -> Self {
-        let mut qp = FixedProblem::<N_ALL, 24, MI>::default();
-        contact.write_rows(2, 0, &mut qp.c, &mut qp.l, &mut qp.u);
-        if let Some(fmin) = contact.min_normal_force {
-            qp.lb[2] = fmin;
-            qp.lb[8] = fmin;
+impl NonSequential {
+    /// The controller for `model` and `task` (`inputs` sized for them).
+    pub fn new(
+        model: &Model,
+        task: &Task,
+        inputs: &Inputs,
+        weights: Weights,
+        contact: ContactModel,
+    ) -> Self {
+        let nv = model.nv();
+        let n = NF + nv;
+        let per_foot = contact.rows_per_foot();
+        let rows = contact.foot_rows(&task.sole);
+        let fmin = contact.min_normal_force;
+        let mut qp = QpStage::new(STAGE, n, 24, 2 * per_foot, fmin.is_some());
+        let d = qp.data();
+        for k in 0..2 {
+            for r in 0..per_foot {
+                let i = k * per_foot + r;
+                d.c[i * n + 6 * k..i * n + 6 * k + 6].copy_from_slice(&rows[r]);
+                d.l[i] = f64::NEG_INFINITY;
+                d.u[i] = 0.0;
+            }
+        }
+        if let Some(f) = fmin {
+            d.lb[2] = f;
+            d.lb[8] = f;
         }
         NonSequential {
             qp,
-            solver: FixedSolver::new(),
             weights,
+            cols: FootColumns::of(inputs, model),
             wrench: SVector::zeros(),
-            qdd: SVector::zeros(),
-            iterations: 0,
-            warm_start: true,
+            qdd: DVector::zeros(nv),
         }
     }
 
     /// Writes the problem for this step.
     pub fn formulate(&mut self, inputs: &Inputs, targets: &Targets) {
         let w = &self.weights;
-        write_torque_term(&mut self.qp.p, 0, inputs, w);
-        add_cop_term(&mut self.qp.p, 0, w, targets);
+        let d = self.qp.data();
+        let n = d.n;
+        let nv = inputs.nv();
+        d.p.fill(0.0);
+        write_wrench_cost(d.p, n, 0, inputs, &self.cols, w, targets);
+        for i in 0..NF {
+            d.q[i] = 0.0;
+        }
         let rhs: Vector6<f64> = inputs.c_b - targets.momentum_rate;
-        write_motion_cost(&mut self.qp.p, &mut self.qp.q, NF, inputs, &rhs, w);
+        write_motion_cost(d.p, d.q, n, NF, inputs, &rhs, w);
         // SD rows: P_c F - A_B qdd = C_B + G_B.
         for r in 0..6 {
-            let row = &mut self.qp.a[r];
+            let row = &mut d.a[r * n..(r + 1) * n];
             for c in 0..NF {
                 row[c] = inputs.p_c[(r, c)];
             }
-            for c in 0..NV {
+            for c in 0..nv {
                 row[NF + c] = -inputs.a_b[(r, c)];
             }
-            self.qp.b[r] = inputs.c_b[r] + inputs.g_b[r];
+            d.b[r] = inputs.c_b[r] + inputs.g_b[r];
         }
-        write_motion_rows(&mut self.qp.a, &mut self.qp.b, 6, NF, inputs, targets);
+        write_motion_rows(d.a, d.b, n, 6, NF, inputs, targets);
     }
 
     /// Formulates and solves.
     pub fn solve(&mut self, inputs: &Inputs, targets: &Targets) -> Result<(), ControlError> {
         self.formulate(inputs, targets);
-        let warm = WarmStart {
-            reuse_factorization: false,
-            active_set: if self.warm_start {
-                InitialActiveSet::Previous
-            } else {
-                InitialActiveSet::Empty
-            },
-        };
-        let sol = self
-            .solver
-            .solve_warm(&self.qp, &warm)
-            .map_err(|error| ControlError {
-                controller: "non-sequential QP",
-                error,
-            })?;
-        self.wrench.copy_from_slice(&sol.x[..NF]);
-        self.qdd.copy_from_slice(&sol.x[NF..]);
-        self.iterations = sol.iterations;
+        self.qp.solve()?;
+        let x = self.qp.x();
+        self.wrench.copy_from_slice(&x[..NF]);
+        self.qdd.copy_from_slice(&x[NF..]);
         Ok(())
     }
 
@@ -106,29 +115,12 @@ impl<const MI: usize> NonSequential<MI> {
     }
 
     /// The last accelerations.
-    pub fn qdd(&self) -> &SVector<f64, NV> {
+    pub fn qdd(&self) -> &DVector<f64> {
         &self.qdd
     }
 
-    /// Active-set changes of the last solve.
-    pub fn iterations(&self) -> usize {
-        self.iterations
-    }
-
-    /// The last problem.
-    pub fn fixed_problem(&self) -> &FixedProblem<N_ALL, 24, MI> {
+    /// The QP as solved.
+    pub fn qp(&self) -> &QpStage {
         &self.qp
-    }
-}
-
-impl<const MI: usize> QpController for NonSequential<MI> {
-    fn dims(&self) -> (usize, usize, usize) {
-        (N_ALL, 24, MI)
-    }
-    fn problem(&self) -> qp_dual::Problem<'_> {
-        view(&self.qp)
-    }
-    fn solution(&self) -> qp_dual::Solution<'_> {
-        self.solver.solution()
     }
 }
