@@ -12,16 +12,18 @@
 //! `A~ = A_BB + sum_k A_BLk T_k` and `e_0 = sum_k A_BLk t_k` (`R` = the other joints), and
 //! `|qdd_joints|^2 = sum_k |t_k + T_k qdd_B|^2 + |qdd_R|^2`.
 
+use super::lin6::{mul6, mulv6, solve6};
 use super::{ControlError, Inputs, Targets};
 use crate::task::Layout;
-use nalgebra::{DVector, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DVector, Matrix6, Matrix6xX, SMatrix, Vector6};
 
 /// Columns `cols` of a 6-row matrix as a 6 x 6 block.
 #[inline]
 pub(crate) fn gather6(m: &Matrix6xX<f64>, cols: &[usize; 6]) -> Matrix6<f64> {
     let mut out = Matrix6::zeros();
+    let (src, dst) = (m.as_slice(), out.as_mut_slice());
     for (j, &c) in cols.iter().enumerate() {
-        out.set_column(j, &m.fixed_view::<6, 1>(0, c));
+        dst[6 * j..6 * j + 6].copy_from_slice(&src[6 * c..6 * c + 6]);
     }
     out
 }
@@ -29,7 +31,7 @@ pub(crate) fn gather6(m: &Matrix6xX<f64>, cols: &[usize; 6]) -> Matrix6<f64> {
 /// The base columns of a 6-row matrix.
 #[inline]
 pub(crate) fn base6(m: &Matrix6xX<f64>) -> Matrix6<f64> {
-    m.fixed_view::<6, 6>(0, 0).into_owned()
+    Matrix6::from_column_slice(&m.as_slice()[..36])
 }
 
 /// The legs eliminated at one state (module docs).
@@ -83,50 +85,52 @@ impl Legs {
         self.e0 = Vector6::zeros();
         for k in 0..2 {
             let j = &inputs.j_feet[k];
-            let lu = gather6(j, &layout.legs[k]).lu();
-            let mut rhs = nalgebra::SMatrix::<f64, 6, 7>::zeros();
-            rhs.fixed_view_mut::<6, 6>(0, 0).copy_from(&(-base6(j)));
-            rhs.set_column(6, &(targets.feet_acc[k] - inputs.jdot_feet[k]));
-            let sol = lu.solve(&rhs).ok_or(ControlError::Singular {
+            let mut rhs = SMatrix::<f64, 6, 7>::zeros();
+            let js = j.as_slice();
+            {
+                let r = rhs.as_mut_slice();
+                for i in 0..36 {
+                    r[i] = -js[i];
+                }
+                let acc = targets.feet_acc[k] - inputs.jdot_feet[k];
+                r[36..42].copy_from_slice(acc.as_slice());
+            }
+            let sol = solve6(&gather6(j, &layout.legs[k]), &rhs).ok_or(ControlError::Singular {
                 stage,
                 what: "a leg's 6 x 6 Jacobian block",
             })?;
-            self.t[k] = sol.fixed_view::<6, 6>(0, 0).into_owned();
-            self.tv[k] = sol.column(6).into_owned();
+            self.t[k] = Matrix6::from_column_slice(&sol.as_slice()[..36]);
+            self.tv[k] = Vector6::from_column_slice(&sol.as_slice()[36..42]);
             self.a_leg[k] = gather6(&inputs.a_b, &layout.legs[k]);
-            self.a_tilde += self.a_leg[k] * self.t[k];
-            self.e0 += self.a_leg[k] * self.tv[k];
+            self.a_tilde += mul6(&self.a_leg[k], &self.t[k]);
+            self.e0 += mulv6(&self.a_leg[k], &self.tv[k]);
         }
+        let (ab, ar) = (inputs.a_b.as_slice(), self.a_rest.as_mut_slice());
+        let (h0, h1) = (inputs.j_hands[0].as_slice(), inputs.j_hands[1].as_slice());
+        let hr = self.hands_rest.as_mut_slice();
         for (i, &c) in layout.rest.iter().enumerate() {
-            self.a_rest
-                .set_column(i, &inputs.a_b.fixed_view::<6, 1>(0, c));
-            for h in 0..2 {
-                for r in 0..3 {
-                    self.hands_rest[(3 * h + r, i)] = inputs.j_hands[h][(r, c)];
-                }
+            ar[6 * i..6 * i + 6].copy_from_slice(&ab[6 * c..6 * c + 6]);
+            hr[6 * i..6 * i + 3].copy_from_slice(&h0[3 * c..3 * c + 3]);
+            hr[6 * i + 3..6 * i + 6].copy_from_slice(&h1[3 * c..3 * c + 3]);
+        }
+        {
+            let hb = self.hands_base.as_mut_slice();
+            for c in 0..6 {
+                hb[6 * c..6 * c + 3].copy_from_slice(&h0[3 * c..3 * c + 3]);
+                hb[6 * c + 3..6 * c + 6].copy_from_slice(&h1[3 * c..3 * c + 3]);
             }
         }
-        for h in 0..2 {
-            for r in 0..3 {
-                for c in 0..6 {
-                    self.hands_base[(3 * h + r, c)] = inputs.j_hands[h][(r, c)];
-                }
-                self.hands_rhs[3 * h + r] =
-                    targets.hands_acc[3 * h + r] - inputs.jdot_hands[3 * h + r];
-            }
-        }
+        self.hands_rhs = targets.hands_acc - inputs.jdot_hands;
         if layout.hands_on_legs {
             for k in 0..2 {
                 let mut jm_leg = Matrix6::zeros();
-                for h in 0..2 {
-                    for r in 0..3 {
-                        for (j, &c) in layout.legs[k].iter().enumerate() {
-                            jm_leg[(3 * h + r, j)] = inputs.j_hands[h][(r, c)];
-                        }
-                    }
+                let s = jm_leg.as_mut_slice();
+                for (j, &c) in layout.legs[k].iter().enumerate() {
+                    s[6 * j..6 * j + 3].copy_from_slice(&h0[3 * c..3 * c + 3]);
+                    s[6 * j + 3..6 * j + 6].copy_from_slice(&h1[3 * c..3 * c + 3]);
                 }
-                self.hands_base += jm_leg * self.t[k];
-                self.hands_rhs -= jm_leg * self.tv[k];
+                self.hands_base += mul6(&jm_leg, &self.t[k]);
+                self.hands_rhs -= mulv6(&jm_leg, &self.tv[k]);
             }
         }
         Ok(())
@@ -144,7 +148,7 @@ impl Legs {
             qdd[i] = base[i];
         }
         for k in 0..2 {
-            let leg = self.tv[k] + self.t[k] * base;
+            let leg = self.tv[k] + mulv6(&self.t[k], base);
             for (j, &c) in layout.legs[k].iter().enumerate() {
                 qdd[c] = leg[j];
             }

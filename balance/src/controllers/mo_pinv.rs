@@ -39,6 +39,7 @@
 //! `J_mR` (6 x n_rest) only. Level 1 is solved exactly here (`eps = 0`).
 
 use super::legs::Legs;
+use super::lin6::{backward6, chol_solve6, cholesky6, forward6, mulv6, tmul6, tmulv6};
 use super::{ControlError, Inputs, Targets, NF};
 use crate::task::Layout;
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, SVector, Vector6};
@@ -191,6 +192,9 @@ fn add_at_v(a: &Matrix6xX<f64>, v: &Vector6<f64>, out: &mut [f64]) {
 }
 
 impl Structured {
+    /// The module docs' structured formulas, with `W_B = L L^T` folded in: `Z_1 = L^-1 A~^T`,
+    /// `Z_2 = L^-1 J~_mB^T`, so that `A~ W_B^-1 A~^T = Z_1^T Z_1`, `F = Z_1^T Z_2 + A_BR J_mR^T`,
+    /// `J~_mB W_B^-1 J~_mB^T = Z_2^T Z_2`; and `C = L_C L_C^T`, `Z_3 = L_C^-1 F`.
     fn solve(
         &mut self,
         gains: &MoPinvGains,
@@ -210,49 +214,45 @@ impl Structured {
         let mut c_b = Vector6::zeros();
         let mut vt_b = Vector6::zeros();
         for k in 0..2 {
-            let tt = legs.t[k].transpose();
-            wb += tt * legs.t[k];
-            c_b += tt * legs.tv[k];
+            wb += tmul6(&legs.t[k], &legs.t[k]);
             let mut vl = Vector6::zeros();
             for (j, &c) in layout.legs[k].iter().enumerate() {
                 vl[j] = targets.posture_acc[c - 6];
             }
-            vt_b += tt * vl;
+            c_b += tmulv6(&legs.t[k], &legs.tv[k]);
+            vt_b += tmulv6(&legs.t[k], &vl);
         }
         for (i, &c) in layout.rest.iter().enumerate() {
             self.v_rest[i] = targets.posture_acc[c - 6];
         }
-        let wb = wb.cholesky().ok_or(singular("I + sum_k T_k^T T_k"))?;
-        let e_t = inputs.p_c * wrench - inputs.c_b - inputs.g_b - legs.e0;
-
-        // C = A~ W_B^-1 A~^T + A_BR A_BR^T.
-        let wi_at = wb.solve(&at.transpose());
-        let c = (at * wi_at + abt(ar, ar))
-            .cholesky()
-            .ok_or(singular("E W^-1 E^T"))?;
+        let l = cholesky6(&wb).ok_or(singular("I + sum_k T_k^T T_k"))?;
+        let z1 = forward6(&l, &at.transpose());
+        let z2 = forward6(&l, &jb.transpose());
+        let lc = cholesky6(&(tmul6(&z1, &z1) + abt(ar, ar))).ok_or(singular("E W^-1 E^T"))?;
 
         // y_a = w + W^-1 E^T C^-1 (e~ - E w), w = W^-1 (v~ - c).
-        let w_b = wb.solve(&(vt_b - c_b));
-        let ew = at * w_b + a_x(ar, self.v_rest.as_slice());
-        let lam = c.solve(&(e_t - ew));
-        let ya_b = w_b + wi_at * lam;
+        let e_t = inputs.p_c * wrench - inputs.c_b - inputs.g_b - legs.e0;
+        let w_b = chol_solve6(&l, &(vt_b - c_b));
+        let ew = mulv6(at, &w_b) + a_x(ar, self.v_rest.as_slice());
+        let lam = chol_solve6(&lc, &(e_t - ew));
+        let ya_b = w_b + backward6(&l, &mulv6(&z1, &lam));
         self.y_rest.copy_from(&self.v_rest);
         add_at_v(ar, &lam, self.y_rest.as_mut_slice());
 
-        // H = J~_m D - F^T C^-1 F + lambda^2 I with D = W^-1 J~_m^T, F = E D.
-        let d_b = wb.solve(&jb.transpose());
-        let f = at * d_b + abt(ar, jr);
-        let mut h = jb * d_b + abt(jr, jr) - f.transpose() * c.solve(&f);
+        // H = J~_m D - F^T C^-1 F + lambda^2 I.
+        let f = tmul6(&z1, &z2) + abt(ar, jr);
+        let z3 = forward6(&lc, &f);
+        let mut h = tmul6(&z2, &z2) + abt(jr, jr) - tmul6(&z3, &z3);
         for i in 0..6 {
             h[(i, i)] += gains.lambda2_hands;
         }
-        let h = h.cholesky().ok_or(singular("J_2 J_2^T + lambda^2 I"))?;
-        let r2 = legs.hands_rhs - jb * ya_b - a_x(jr, self.y_rest.as_slice());
-        let delta = h.solve(&r2);
+        let lh = cholesky6(&h).ok_or(singular("J_2 J_2^T + lambda^2 I"))?;
+        let r2 = legs.hands_rhs - mulv6(jb, &ya_b) - a_x(jr, self.y_rest.as_slice());
+        let delta = chol_solve6(&lh, &r2);
 
         // y = y_a + D delta - W^-1 E^T C^-1 F delta.
-        let mu = c.solve(&(f * delta));
-        let y_b = ya_b + d_b * delta - wi_at * mu;
+        let mu = backward6(&lc, &mulv6(&z3, &delta));
+        let y_b = ya_b + backward6(&l, &(mulv6(&z2, &delta) - mulv6(&z1, &mu)));
         add_at_v(jr, &delta, self.y_rest.as_mut_slice());
         add_at_v(ar, &(-mu), self.y_rest.as_mut_slice());
         legs.expand(layout, &y_b, self.y_rest.as_slice(), qdd);

@@ -53,6 +53,7 @@ mod balance;
 mod fo_pinv;
 mod fo_qp;
 mod legs;
+mod lin6;
 mod mo_pinv;
 mod mo_qp;
 mod nonseq;
