@@ -1,4 +1,4 @@
-//! The `balance dynamics` command: the JSON of balance.md section 7, on the shipped model and
+//! The `balance dynamics` command: the JSON of docs/balance.md ("The JSON interfaces"), on the shipped model and
 //! on a user's URDF.
 
 use balance::{compute_all, crba, Data, Model};

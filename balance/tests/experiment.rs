@@ -317,7 +317,7 @@ fn rows4_and_5_qp_end_in_nearly_the_same_posture() {
 
 #[test]
 fn the_paper_weights_run_and_are_reported_as_they_are() {
-    // W_theta = I: the MO-QP rows trade momentum tracking for joint accelerations (balance.md
+    // W_theta = I: the MO-QP rows trade momentum tracking for joint accelerations (docs/balance.md
     // sec. 4); they still keep the feet and the friction rows.
     let robot = Robot::humanoid().unwrap();
     let (model, task) = (&robot.model, &robot.task);

@@ -154,17 +154,24 @@ impl MoPinv {
 
 /// `sum_c a[:, c] b[:, c]^T` (6 x 6).
 fn abt(a: &Matrix6xX<f64>, b: &Matrix6xX<f64>) -> Matrix6<f64> {
-    let mut out = Matrix6::zeros();
-    let (a, b) = (a.as_slice(), b.as_slice());
-    for c in 0..a.len() / 6 {
-        let (ac, bc) = (&a[6 * c..6 * c + 6], &b[6 * c..6 * c + 6]);
-        for j in 0..6 {
+    let mut out = [[0.0f64; 6]; 6];
+    for (ac, bc) in a
+        .as_slice()
+        .chunks_exact(6)
+        .zip(b.as_slice().chunks_exact(6))
+    {
+        let (ac, bc): (&[f64; 6], &[f64; 6]) = (ac.try_into().unwrap(), bc.try_into().unwrap());
+        for (col, &s) in out.iter_mut().zip(bc) {
+            // The hands' rows on the other joints are half zeros (a hand's arm).
+            if s == 0.0 {
+                continue;
+            }
             for i in 0..6 {
-                out[(i, j)] += ac[i] * bc[j];
+                col[i] += ac[i] * s;
             }
         }
     }
-    out
+    Matrix6::from_data(nalgebra::ArrayStorage(out))
 }
 
 /// `a x` (6).
