@@ -292,3 +292,38 @@ fn fo_qp_structured_gives_the_papers_wrenches() {
         }
     }
 }
+
+#[test]
+fn a_singular_leg_is_an_error_not_zero_accelerations() {
+    use balance::ControlError;
+    let robot = Robot::humanoid().unwrap();
+    let (model, task) = (&robot.model, &robot.task);
+    let layout = Layout::of(model, task).unwrap();
+    let mut rng = Rng(5);
+    let (mut inputs, targets, wrench) = random_case(model, task, &robot.posture, &mut rng);
+    inputs.j_feet[0].fill(0.0);
+    let exact = MoPinvGains {
+        eps_momentum: 0.0,
+        ..MoPinvGains::default()
+    };
+    for layout in [Some(&layout), None] {
+        let mut c = MoPinv::new(model.nv(), exact, layout);
+        let e = c.solve(&inputs, &targets, &wrench).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ControlError::Singular {
+                    stage: "MO-pinv",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("singular"));
+    }
+    let mut qp = MoQp::new(model.nv(), Weights::default_for_mass(6.0), Some(&layout));
+    assert!(matches!(
+        qp.solve(&inputs, &targets, &wrench),
+        Err(ControlError::Singular { stage: "MO-QP", .. })
+    ));
+}
