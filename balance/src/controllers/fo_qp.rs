@@ -14,6 +14,7 @@
 //! no equality): the cost and the left foot's rows are composed with that map, and the left
 //! foot's `f_z >= f_min` becomes a row.
 
+use super::lin6::{mul6, mulv6, solve6, tmul6, tmulv6};
 use super::qp::QpStage;
 use super::{
     write_wrench_cost, ControlError, FootColumns, Formulation, Inputs, Targets, Weights, NF,
@@ -120,9 +121,9 @@ impl FoQp {
                     Matrix6::from_fn(|r, c| self.full[(6 * i + r) * NF + 6 * j + c])
                 };
                 let (prr, prl, plr, pll) = (block(0, 0), block(0, 1), block(1, 0), block(1, 1));
-                let pll_b = pll * bm;
-                let p = prr + prl * bm + bm.transpose() * (plr + pll_b);
-                let q = prl * f0 + bm.transpose() * (pll * f0);
+                let pll_b = mul6(&pll, &bm);
+                let p = prr + mul6(&prl, &bm) + tmul6(&bm, &(plr + pll_b));
+                let q = mulv6(&prl, &f0) + tmulv6(&bm, &mulv6(&pll, &f0));
                 let d = self.qp.data();
                 for r in 0..6 {
                     for c in 0..6 {
@@ -191,7 +192,7 @@ fn left_map(
     rhs.fixed_view_mut::<6, 6>(0, 0)
         .copy_from(&(-inputs.p_c.fixed_view::<6, 6>(0, 0)));
     rhs.set_column(6, &targets.wrench);
-    let sol = xl.lu().solve(&rhs).ok_or(ControlError::Singular {
+    let sol = solve6(&xl, &rhs).ok_or(ControlError::Singular {
         stage: STAGE,
         what: "the left sole's block of P_c",
     })?;

@@ -399,14 +399,20 @@ pub(crate) fn write_wrench_cost(
             } else {
                 &cols.shared
             };
-            let (ji, jj) = (&inputs.j_feet[ki], &inputs.j_feet[kj]);
-            for r in 0..6 {
-                for s in 0..6 {
-                    let mut d = 0.0;
-                    for &c in set {
-                        d += ji[(r, c)] * jj[(s, c)];
+            let (ji, jj) = (inputs.j_feet[ki].as_slice(), inputs.j_feet[kj].as_slice());
+            // Sum of rank-one terms, one per joint column (columns are 6 contiguous rows).
+            let mut blk = [[0.0f64; 6]; 6];
+            for &c in set {
+                let (a, b) = (&ji[6 * c..6 * c + 6], &jj[6 * c..6 * c + 6]);
+                for (col, &bs) in blk.iter_mut().zip(b) {
+                    for r in 0..6 {
+                        col[r] += a[r] * bs;
                     }
-                    p[(o + 6 * ki + r) * n + o + 6 * kj + s] = d * w.w_c;
+                }
+            }
+            for (s, col) in blk.iter().enumerate() {
+                for (r, v) in col.iter().enumerate() {
+                    p[(o + 6 * ki + r) * n + o + 6 * kj + s] = v * w.w_c;
                 }
             }
         }
