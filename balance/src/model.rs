@@ -20,8 +20,9 @@
 //!   (Pinocchio's `idx_v` / `idx_q`): body 0 (the base) owns `qd[0..6]` and `q[0..7]`.
 //!
 //! Joints are numbered depth first from the root, children in the order their joints appear
-//! in the file (Pinocchio's order); a body's parent always has a smaller index and each
-//! subtree's bodies are contiguous.
+//! in the file; a body's parent always has a smaller index and each subtree's bodies are
+//! contiguous. (Pinocchio, through urdfdom, orders siblings by joint name instead: where a
+//! file's order differs, compare with Pinocchio by joint name.)
 //!
 //! # Inertials
 //!
@@ -356,7 +357,7 @@ struct RawRobot {
 }
 
 /// The link graph as a rooted tree: the links in depth-first order (children in the order
-/// their joints appear in the file, Pinocchio's order) and each link's parent joint.
+/// their joints appear in the file) and each link's parent joint.
 struct Tree {
     order: Vec<usize>,
     parent_joint: Vec<Option<usize>>,

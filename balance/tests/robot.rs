@@ -307,3 +307,53 @@ fn table3_reports_bad_robots_clearly() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("Table 3"));
 }
+
+#[test]
+fn talos_dynamics_match_pinocchio() {
+    // Pinocchio 4.1.0 (pip `pin`), buildModelFromUrdf(talos_reduced.urdf, FreeFlyer), at the
+    // neutral configuration with three joints bent: crba and computeGeneralizedGravity
+    // entries by joint name (Pinocchio orders siblings by name, this crate by the file), the
+    // left sole's position and the CoM.
+    let robot = talos_spec().load().unwrap();
+    let model = &robot.model;
+    let mut q = model.neutral();
+    let iq = |n: &str| model.idx_q(model.joint_body(model.joint_index(n).unwrap()));
+    let iv = |n: &str| model.idx_v(model.joint_body(model.joint_index(n).unwrap()));
+    q[iq("leg_left_4_joint")] = 0.5;
+    q[iq("arm_right_4_joint")] = -1.0;
+    q[iq("torso_2_joint")] = 0.2;
+    let mut data = Data::new(model);
+    let m = balance::crba(model, &mut data, &q).clone();
+    balance::compute_all(model, &mut data, &q, &nalgebra::DVector::zeros(model.nv()));
+    let pinocchio = [
+        ("leg_left_4_joint", 0.43134372419248296, 6.497913893525521),
+        ("arm_right_4_joint", 0.329465034040821, -6.908107742281144),
+        ("torso_2_joint", 2.2549696255279743, -10.426973206712091),
+        ("leg_right_3_joint", 2.741898161122515, -0.5215041861749999),
+    ];
+    for (name, m_ii, g_i) in pinocchio {
+        let i = iv(name);
+        assert!(
+            (m[(i, i)] - m_ii).abs() < 1e-12,
+            "{name}: M {} vs {m_ii}",
+            m[(i, i)]
+        );
+        assert!(
+            (data.gravity()[i] - g_i).abs() < 1e-11,
+            "{name}: g {}",
+            data.gravity()[i]
+        );
+    }
+    assert!((m[(4, iv("torso_2_joint"))] - 2.5206053787342153).abs() < 1e-12);
+    let sole = data
+        .frame_placement(model.frame_id("left_sole_link").unwrap())
+        .translation;
+    let want = nalgebra::Vector3::new(-0.22711183267701568, 0.085, -1.030165666736641);
+    assert!((sole - want).norm() < 1e-12);
+    let com = nalgebra::Vector3::new(
+        -0.012787704678841619,
+        0.0012298949237430478,
+        -0.15028679997463543,
+    );
+    assert!((data.com() - com).norm() < 1e-12);
+}
