@@ -40,6 +40,24 @@ pub(crate) fn tmul6(a: &Matrix6<f64>, b: &Matrix6<f64>) -> Matrix6<f64> {
     Matrix6::from_data(ArrayStorage(out))
 }
 
+/// `A^T A` (symmetric: the lower triangle computed, then mirrored).
+#[inline]
+pub(crate) fn ata6(a: &Matrix6<f64>) -> Matrix6<f64> {
+    let a = a.as_slice();
+    let mut out = [[0.0f64; 6]; 6];
+    for j in 0..6 {
+        for i in j..6 {
+            let mut s = 0.0;
+            for k in 0..6 {
+                s += a[6 * i + k] * a[6 * j + k];
+            }
+            out[j][i] = s;
+            out[i][j] = s;
+        }
+    }
+    Matrix6::from_data(ArrayStorage(out))
+}
+
 /// `A x`.
 #[inline]
 pub(crate) fn mulv6(a: &Matrix6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
@@ -116,16 +134,25 @@ pub(crate) fn solve6<const R: usize>(
             }
         }
     }
+    // Back substitution with constant trip counts: the strictly upper part of U (zeros
+    // elsewhere) against x, whose entries not yet computed are still zero.
+    let mut inv = [0.0f64; 6];
+    for i in 0..6 {
+        inv[i] = 1.0 / m[i][i];
+        for k in 0..=i {
+            m[i][k] = 0.0;
+        }
+    }
     let mut x = SMatrix::<f64, 6, R>::zeros();
     let xs = x.as_mut_slice();
-    for i in (0..6).rev() {
-        let inv = 1.0 / m[i][i];
-        for j in 0..R {
+    for j in 0..R {
+        let col = &mut xs[6 * j..6 * j + 6];
+        for i in (0..6).rev() {
             let mut s = r[i][j];
-            for k in i + 1..6 {
-                s -= m[i][k] * xs[6 * j + k];
+            for k in 0..6 {
+                s -= m[i][k] * col[k];
             }
-            xs[6 * j + i] = s * inv;
+            col[i] = s * inv[i];
         }
     }
     Some(x)
@@ -239,6 +266,7 @@ mod tests {
         let v = Vector6::from_fn(|i, _| i as f64 - 2.0);
         assert!((mul6(&a, &b) - a * b).amax() < 1e-12);
         assert!((tmul6(&a, &b) - a.transpose() * b).amax() < 1e-12);
+        assert!((ata6(&a) - a.transpose() * a).amax() < 1e-12);
         assert!((mulv6(&a, &v) - a * v).amax() < 1e-12);
         assert!((tmulv6(&a, &v) - a.transpose() * v).amax() < 1e-12);
     }

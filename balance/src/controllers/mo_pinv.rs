@@ -39,7 +39,7 @@
 //! `J_mR` (6 x n_rest) only. Level 1 is solved exactly here (`eps = 0`).
 
 use super::legs::Legs;
-use super::lin6::{backward6, chol_solve6, cholesky6, forward6, mulv6, tmul6, tmulv6};
+use super::lin6::{ata6, backward6, chol_solve6, cholesky6, forward6, mulv6, tmul6, tmulv6};
 use super::{ControlError, Inputs, Targets, NF};
 use crate::task::Layout;
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, SVector, Vector6};
@@ -221,7 +221,7 @@ impl Structured {
         let mut c_b = Vector6::zeros();
         let mut vt_b = Vector6::zeros();
         for k in 0..2 {
-            wb += tmul6(&legs.t[k], &legs.t[k]);
+            wb += ata6(&legs.t[k]);
             let mut vl = Vector6::zeros();
             for (j, &c) in layout.legs[k].iter().enumerate() {
                 vl[j] = targets.posture_acc[c - 6];
@@ -235,7 +235,7 @@ impl Structured {
         let l = cholesky6(&wb).ok_or(singular("I + sum_k T_k^T T_k"))?;
         let z1 = forward6(&l, &at.transpose());
         let z2 = forward6(&l, &jb.transpose());
-        let lc = cholesky6(&(tmul6(&z1, &z1) + abt(ar, ar))).ok_or(singular("E W^-1 E^T"))?;
+        let lc = cholesky6(&(ata6(&z1) + abt(ar, ar))).ok_or(singular("E W^-1 E^T"))?;
 
         // y_a = w + W^-1 E^T C^-1 (e~ - E w), w = W^-1 (v~ - c).
         let e_t = inputs.p_c * wrench - inputs.c_b - inputs.g_b - legs.e0;
@@ -249,7 +249,7 @@ impl Structured {
         // H = J~_m D - F^T C^-1 F + lambda^2 I.
         let f = tmul6(&z1, &z2) + abt(ar, jr);
         let z3 = forward6(&lc, &f);
-        let mut h = tmul6(&z2, &z2) + abt(jr, jr) - tmul6(&z3, &z3);
+        let mut h = ata6(&z2) + abt(jr, jr) - ata6(&z3);
         for i in 0..6 {
             h[(i, i)] += gains.lambda2_hands;
         }

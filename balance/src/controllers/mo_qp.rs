@@ -94,8 +94,8 @@ impl MoQp {
                 let mut ttt = Matrix6::zeros();
                 let mut ttv = Vector6::zeros();
                 for k in 0..2 {
-                    ttt += legs.t[k].transpose() * legs.t[k];
-                    ttv += legs.t[k].transpose() * legs.tv[k];
+                    ttt += super::lin6::ata6(&legs.t[k]);
+                    ttv += super::lin6::tmulv6(&legs.t[k], &legs.tv[k]);
                 }
                 let es = e.as_slice();
                 for i in 0..n {
