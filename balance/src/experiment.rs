@@ -42,9 +42,9 @@ pub struct Config {
     pub pinv: MoPinvGains,
     /// The problems' form.
     pub formulation: Formulation,
-    /// Control period [s].
+    /// Control period (s).
     pub dt: f64,
-    /// Simulated time [s].
+    /// Simulated time (s).
     pub duration: f64,
 }
 
@@ -94,7 +94,7 @@ impl Config {
     }
 }
 
-/// Time of one step's parts [ns].
+/// Time of one step's parts (ns).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepTiming {
     /// Dynamics, task Jacobians and stabilizer.
@@ -124,11 +124,11 @@ pub struct StepRecord {
     pub wrench_residual: f64,
     /// `|A_B qdd + C_B + G_B - P_c F|_inf`.
     pub momentum_residual: f64,
-    /// Worst friction-pyramid violation of the two feet [N].
+    /// Worst friction-pyramid violation of the two feet (N).
     pub friction_violation: f64,
-    /// Largest sole displacement from its initial placement [m].
+    /// Largest sole displacement from its initial placement (m).
     pub foot_drift: f64,
-    /// Largest sole rotation from its initial placement [rad].
+    /// Largest sole rotation from its initial placement (rad).
     pub foot_rotation_drift: f64,
     /// QP iterations of FO (or the one QP).
     pub fo_iterations: usize,
@@ -149,7 +149,7 @@ pub struct Simulation {
     qd_next: DVector<f64>,
     dq: DVector<f64>,
     q_next: DVector<f64>,
-    /// Time [s].
+    /// Time (s).
     pub t: f64,
     /// The references of the current step (the CoM part follows [`Config::motion`]).
     pub references: References,
@@ -294,7 +294,7 @@ impl Simulation {
     }
 }
 
-/// max / average / median / 99th percentile of a sample [us].
+/// max / average / median / 99th percentile of a sample (us).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stats {
     pub max: f64,

@@ -9,7 +9,7 @@
 //!   ([`forward_kinematics`], [`compute_all`], [`crba`], [`rnea`], [`frame_jacobian`], ...).
 //! - [`spatial`]: 6-D spatial algebra in Pinocchio's conventions.
 //! - [`contact`]: friction pyramid and contact-wrench-cone rows on the sole wrenches.
-//! - [`reference`]: what a control loop asks for ([`References`]) and the DCM stabilizer.
+//! - [`reference`](mod@reference): what a control loop asks for ([`References`]) and the DCM stabilizer.
 //! - [`controllers`]: the five controllers and the [`BalanceController`] a loop calls.
 //! - [`posture`], [`robot`]: initial postures (checked, or a crouch by inverse kinematics)
 //!   and robot files.

@@ -29,7 +29,7 @@ use nalgebra::{DVector, Matrix3, Vector2, Vector3};
 /// Gains of the references.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Gains {
-    /// DCM convergence rate `k_xi` [1/s].
+    /// DCM convergence rate `k_xi` (1/s).
     pub k_xi: f64,
     pub kp_z: f64,
     pub kd_z: f64,
@@ -76,9 +76,9 @@ pub struct ReferenceState {
 /// `duration`, then held.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComShift {
-    /// Total displacement [m] (world axes).
+    /// Total displacement (m) (world axes).
     pub shift: Vector3<f64>,
-    /// Duration of the quintic [s].
+    /// Duration of the quintic (s).
     pub duration: f64,
 }
 

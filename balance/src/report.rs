@@ -211,7 +211,7 @@ pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Va
 }
 
 /// Writes `row<N>.csv` per row into `dir`: time, CoM and reference, per-foot normal force
-/// and CoP (sole frame), per-step timings [us].
+/// and CoP (sole frame), per-step timings (us).
 pub fn write_csv(dir: &Path, results: &[RowResult]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     for r in results {

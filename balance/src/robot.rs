@@ -5,7 +5,7 @@
 //! urdf = "talos_reduced.urdf"              # relative to this file
 //! feet = ["right_sole_link", "left_sole_link"]    # right, left
 //! hands = ["gripper_right_base_link", "gripper_left_base_link"]
-//! sole = [0.20, 0.10]                      # length, width [m], centred on the foot frame
+//! sole = [0.20, 0.10]                      # length, width (m), centred on the foot frame
 //! shift_mm = 35                            # the CoM shift (optional, default 35)
 //! # posture = "posture.json"               # a state JSON (optional; default: the crouch)
 //!
@@ -59,11 +59,11 @@ pub struct RobotSpec {
     pub feet: [String; 2],
     /// Hand points, right then left.
     pub hands: [String; 2],
-    /// Sole length and width [m].
+    /// Sole length and width (m).
     pub sole: [f64; 2],
     /// The initial posture.
     pub posture: PostureSource,
-    /// The CoM shift [mm] (lateral, towards the left foot).
+    /// The CoM shift (mm) (lateral, towards the left foot).
     pub shift_mm: f64,
 }
 
@@ -76,7 +76,7 @@ pub struct Robot {
     pub task: Task,
     /// The initial posture (checked, soles on `z = 0`).
     pub posture: DVector<f64>,
-    /// The CoM shift [m].
+    /// The CoM shift (m).
     pub shift: f64,
 }
 

@@ -253,7 +253,7 @@ pub struct Weights {
     pub w_c: f64,
     /// `W_P = w_p I_2` per foot on the scaled CoP residual.
     pub w_p: f64,
-    /// The robot's weight `m g` [N]: the nominal normal forces of the CoP residual are
+    /// The robot's weight `m g` (N): the nominal normal forces of the CoP residual are
     /// `max(alpha_k, cop_min_share)` of it.
     pub cop_force_scale: f64,
     /// Smallest load share used for a foot's nominal normal force.
