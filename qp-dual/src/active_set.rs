@@ -163,9 +163,10 @@ pub(crate) struct Work<'w, T> {
 }
 
 /// Rounding allowance of the primal tests, in units of the objective's natural length:
-/// `1e3 eps`.
-fn rounding<T: Real>() -> T {
-    T::from_f64(1e3) * T::EPSILON
+/// `1e3 eps`, but never above `eps_rel` (in f32, `1e3 eps` is 1.2e-4, which would let a
+/// row's violation pass at ten times the relative tolerance).
+fn rounding<T: Real>(eps_rel: T) -> T {
+    (T::from_f64(1e3) * T::EPSILON).min(T::from_f64(4.0) * eps_rel)
 }
 
 /// Result of the ratio test over the active inequalities.
@@ -1176,7 +1177,7 @@ impl<T: Real> Work<'_, T> {
 }
 
 /// The primal test of a row side: violated when it is off by more than
-/// `eps_abs + eps_rel (|side| + |row| |x|) + 1e3 eps |row| x_scale` (see [`Settings`]; the
+/// `eps_abs + eps_rel (|side| + |row| |x|) + min(1e3 eps, eps_rel) |row| x_scale` (see [`Settings`]; the
 /// last term is the rounding of iterates computed from the objective's natural length
 /// `x_scale`, see [`natural_length`]).
 #[derive(Clone, Copy, Debug)]
@@ -1193,7 +1194,7 @@ impl<T: Real> PrimalTest<T> {
         PrimalTest {
             abs: T::from_f64(settings.eps_abs),
             rel,
-            per_norm: rel * xnorm + rounding::<T>() * x_scale,
+            per_norm: rel * xnorm + rounding(rel) * x_scale,
         }
     }
 

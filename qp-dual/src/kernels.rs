@@ -309,9 +309,10 @@ pub(crate) mod imp {
     #[inline(always)]
     pub fn norm2<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T]) -> T {
         // Fast path: the plain sum of squares, unless it overflowed or may have lost digits
-        // to underflow; else scale by the largest entry.
+        // to underflow (a zero sum included: the squares of tiny entries vanish); else scale
+        // by the largest entry.
         let sum = dot(s, x, x);
-        if sum.is_finite() && (sum > T::MIN_POSITIVE / T::EPSILON || sum == T::ZERO) {
+        if sum.is_finite() && sum > T::MIN_POSITIVE / T::EPSILON {
             return sum.sqrt();
         }
         let big = max_abs(s, x);
@@ -340,8 +341,59 @@ pub(crate) mod imp {
         rows: usize,
         out: &mut [T],
     ) {
-        for i in 0..rows {
-            out[i] = norm2(s, &m[i * n..i * n + n]);
+        // Four rows' sums of squares at a time; a row whose sum is not a normal number (near
+        // the ends of the exponent range) is recomputed with scaling.
+        let row = |i: usize| &m[i * n..i * n + n];
+        let mut i = 0;
+        while i + 4 <= rows {
+            let sums = squares4(s, [row(i), row(i + 1), row(i + 2), row(i + 3)]);
+            for k in 0..4 {
+                out[i + k] = root_or_norm(s, sums[k], row(i + k));
+            }
+            i += 4;
+        }
+        while i < rows {
+            out[i] = norm2(s, row(i));
+            i += 1;
+        }
+    }
+
+    /// The sums of squares of four rows, sharing one loop.
+    #[inline(always)]
+    fn squares4<S: Copy, T: Scalar + Lanes<S>>(s: S, rows: [&[T]; 4]) -> [T; 4] {
+        let n = rows[0].len();
+        let w = T::WIDTH;
+        let mut acc = [T::vzero(s); 4];
+        let mut j = 0;
+        while j + w <= n {
+            for r in 0..4 {
+                let x = T::vload(s, &rows[r][j..]);
+                acc[r] = T::vmul_add(s, x, x, acc[r]);
+            }
+            j += w;
+        }
+        if j < n {
+            let mask = T::vmask(s, n - j);
+            for r in 0..4 {
+                let x = T::vload_mask(s, &rows[r][j..], mask);
+                acc[r] = T::vmul_add(s, x, x, acc[r]);
+            }
+        }
+        let mut out = [T::ZERO; 4];
+        for r in 0..4 {
+            out[r] = T::vsum(s, acc[r]);
+        }
+        out
+    }
+
+    /// `sqrt(sum)` when the sum of squares is far from the ends of the exponent range, else
+    /// the scaled norm (which also tells a zero row from one whose squares underflowed).
+    #[inline(always)]
+    fn root_or_norm<S: Copy, T: Scalar + Lanes<S>>(s: S, sum: T, x: &[T]) -> T {
+        if sum.is_finite() && sum > T::MIN_POSITIVE / T::EPSILON {
+            sum.sqrt()
+        } else {
+            norm2(s, x)
         }
     }
 
@@ -458,8 +510,11 @@ pub(crate) mod imp {
         }
     }
 
-    /// Most vectors a register-blocked loop keeps in registers.
-    const BLOCK: usize = 8;
+    /// Most vectors a register-blocked loop keeps in registers. Unoptimized builds use 4:
+    /// without optimization every inlined block variant keeps its own stack slots, and with
+    /// eight variants of 512-bit vectors the AVX-512 factorization needed more than the 2 MB
+    /// of a spawned thread's stack.
+    const BLOCK: usize = if cfg!(debug_assertions) { 4 } else { 8 };
 
     /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
     /// length `n`, and its length: the blocks register-blocked loops run over.
@@ -470,68 +525,64 @@ pub(crate) mod imp {
         (len.div_ceil(w), len)
     }
 
-    /// Calls `$f::<S, T, NV>(args)` with the block's number of vectors as a constant.
+    /// Calls `$f::<S, T, NV, ..>(args)` with the block's number of vectors as a constant
+    /// (1 to [`BLOCK`]).
     macro_rules! by_width {
-        ($nv:expr, $f:ident::<$S:ident, $T:ident>($($arg:expr),* $(,)?)) => {
+        ($nv:expr, $f:ident::<$S:ident, $T:ident $(, $c:ident)*>($($arg:expr),* $(,)?)) => {
             match $nv {
-                1 => $f::<$S, $T, 1>($($arg),*),
-                2 => $f::<$S, $T, 2>($($arg),*),
-                3 => $f::<$S, $T, 3>($($arg),*),
-                4 => $f::<$S, $T, 4>($($arg),*),
-                5 => $f::<$S, $T, 5>($($arg),*),
-                6 => $f::<$S, $T, 6>($($arg),*),
-                7 => $f::<$S, $T, 7>($($arg),*),
-                _ => $f::<$S, $T, 8>($($arg),*),
+                1 => $f::<$S, $T, 1 $(, $c)*>($($arg),*),
+                2 => $f::<$S, $T, 2 $(, $c)*>($($arg),*),
+                3 => $f::<$S, $T, 3 $(, $c)*>($($arg),*),
+                #[cfg(not(debug_assertions))]
+                4 => $f::<$S, $T, 4 $(, $c)*>($($arg),*),
+                #[cfg(not(debug_assertions))]
+                5 => $f::<$S, $T, 5 $(, $c)*>($($arg),*),
+                #[cfg(not(debug_assertions))]
+                6 => $f::<$S, $T, 6 $(, $c)*>($($arg),*),
+                #[cfg(not(debug_assertions))]
+                7 => $f::<$S, $T, 7 $(, $c)*>($($arg),*),
+                _ => $f::<$S, $T, BLOCK $(, $c)*>($($arg),*),
             }
         };
     }
 
-    /// `acc[0..NV] <- the NV vectors of x` (the last one masked by `m`, which covers
-    /// `x.len() - (NV - 1) WIDTH` lanes). The full vectors come from `chunks_exact`, so the
-    /// loads carry no bounds checks.
+    /// `acc[0..NV] <- the NV vectors of x`, the last one masked by `m` (which covers
+    /// `x.len() - (NV - 1) WIDTH` lanes) unless `FULL` (then `x` holds `NV` whole vectors,
+    /// a padded row, and no masked load is needed). The full vectors come from
+    /// `chunks_exact`, so the loads carry no bounds checks.
     #[inline(always)]
-    fn load_block<S: Copy, T: Lanes<S>, const NV: usize>(s: S, x: &[T], m: T::M) -> [V<S, T>; NV] {
-        let w = T::WIDTH;
-        let mut acc = [T::vzero(s); NV];
-        let (full, tail) = x.split_at((NV - 1) * w);
-        for (a, chunk) in acc.iter_mut().zip(full.chunks_exact(w)) {
-            *a = T::vload(s, chunk);
-        }
-        acc[NV - 1] = T::vload_mask(s, tail, m);
-        acc
+    fn load_block<S: Copy, T: Lanes<S>, const NV: usize, const FULL: bool>(
+        s: S,
+        x: &[T],
+        m: T::M,
+    ) -> [V<S, T>; NV] {
+        T::vload_block::<NV, FULL>(s, x, m)
     }
 
     #[inline(always)]
-    fn store_block<S: Copy, T: Lanes<S>, const NV: usize>(
+    fn store_block<S: Copy, T: Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         x: &mut [T],
         m: T::M,
         acc: &[V<S, T>; NV],
     ) {
-        let w = T::WIDTH;
-        let (full, tail) = x.split_at_mut((NV - 1) * w);
-        for (a, chunk) in acc.iter().zip(full.chunks_exact_mut(w)) {
-            T::vstore(s, chunk, *a);
-        }
-        T::vstore_mask(s, tail, m, acc[NV - 1]);
+        T::vstore_block::<NV, FULL>(s, x, m, acc)
     }
 
     /// `acc -= f x` over a block.
     #[inline(always)]
-    fn sub_block<S: Copy, T: Lanes<S>, const NV: usize>(
+    fn sub_block<S: Copy, T: Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         acc: &mut [V<S, T>; NV],
         f: T,
         x: &[T],
         m: T::M,
     ) {
-        let w = T::WIDTH;
         let fv = T::vsplat(s, f);
-        let (full, tail) = x.split_at((NV - 1) * w);
-        for (a, chunk) in acc.iter_mut().zip(full.chunks_exact(w)) {
-            *a = T::vneg_mul_add(s, fv, T::vload(s, chunk), *a);
+        let x = T::vload_block::<NV, FULL>(s, x, m);
+        for (a, xv) in acc.iter_mut().zip(x) {
+            *a = T::vneg_mul_add(s, fv, xv, *a);
         }
-        acc[NV - 1] = T::vneg_mul_add(s, fv, T::vload_mask(s, tail, m), acc[NV - 1]);
     }
 
     /// `acc -= sum_k f[k] x_k[block]` over the rows `x_k = rows[k * stride..]`, for `k` from
@@ -539,7 +590,7 @@ pub(crate) mod imp {
     /// block-diagonal `P`). For up to four vectors, two sets of accumulators take the rows
     /// in turn, so that consecutive rows' FMAs do not wait on each other.
     #[inline(always)]
-    fn sub_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+    fn sub_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         acc: &mut [V<S, T>; NV],
         f: &[T],
@@ -555,21 +606,54 @@ pub(crate) mod imp {
             let mut other = [T::vzero(s); NV];
             let mut k = start;
             while k + 2 <= f.len() {
-                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
-                sub_block::<S, T, NV>(s, &mut other, f[k + 1], row(k + 1), mask);
+                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
+                sub_block::<S, T, NV, FULL>(s, &mut other, f[k + 1], row(k + 1), mask);
                 k += 2;
             }
             if k < f.len() {
-                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
+                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
             }
             for (a, o) in acc.iter_mut().zip(other) {
                 *a = T::vadd(s, *a, o);
             }
         } else {
             for k in start..f.len() {
-                sub_block::<S, T, NV>(s, acc, f[k], row(k), mask);
+                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
             }
         }
+    }
+
+    /// Two rows at once: `acc0 -= sum_k f0[k] x_k`, `acc1 -= sum_k f1[k] x_k` over the same
+    /// rows `x_k` (loaded once for both), from the first `k` where either factor is nonzero.
+    #[inline(always)]
+    fn sub_rows2<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
+        s: S,
+        acc0: &mut [V<S, T>; NV],
+        acc1: &mut [V<S, T>; NV],
+        f0: &[T],
+        f1: &[T],
+        rows: &[T],
+        stride: usize,
+        j0: usize,
+        len: usize,
+        mask: T::M,
+    ) {
+        let w = T::WIDTH;
+        let first = |f: &[T]| f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
+        let start = first(f0).min(first(f1));
+        for k in start..f0.len() {
+            let x = load_block::<S, T, NV, FULL>(
+                s,
+                &rows[k * stride + j0..k * stride + j0 + len],
+                mask,
+            );
+            let (a, b) = (T::vsplat(s, f0[k]), T::vsplat(s, f1[k]));
+            for t in 0..NV {
+                acc0[t] = T::vneg_mul_add(s, a, x[t], acc0[t]);
+                acc1[t] = T::vneg_mul_add(s, b, x[t], acc1[t]);
+            }
+        }
+        let _ = w;
     }
 
     /// One block of row `i` of the Cholesky factor: `U[i][j0..j0+len] = P[i][..] -
@@ -588,9 +672,74 @@ pub(crate) mod imp {
         let m = T::vmask(s, len - (NV - 1) * w);
         let (above, rest) = u.split_at_mut(i * n);
         let row = &mut rest[..n];
-        let mut acc = load_block::<S, T, NV>(s, &row[j0..j0 + len], m);
-        sub_rows::<S, T, NV>(s, &mut acc, &row[..i], above, n, j0, len, m);
-        store_block::<S, T, NV>(s, &mut row[j0..j0 + len], m, &acc);
+        let mut acc = load_block::<S, T, NV, false>(s, &row[j0..j0 + len], m);
+        sub_rows::<S, T, NV, false>(s, &mut acc, &row[..i], above, n, j0, len, m);
+        store_block::<S, T, NV, false>(s, &mut row[j0..j0 + len], m, &acc);
+    }
+
+    /// Most vectors a row block may have for two rows' accumulators (and a loaded row) to
+    /// fit in the 16 vector registers of AVX2.
+    const PAIR: usize = 6;
+
+    /// Rows `i` and `i + 1` of the Cholesky factor accumulated together over `k < i` (the
+    /// segment of row `i`'s block, for both), stored unscaled; see [`cholesky`].
+    #[inline(always)]
+    fn cholesky_pair_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        u: &mut [T],
+        n: usize,
+        i: usize,
+        j0: usize,
+        len: usize,
+    ) {
+        let w = T::WIDTH;
+        let m = T::vmask(s, len - (NV - 1) * w);
+        let (above, rest) = u.split_at_mut(i * n);
+        let (row0, rest) = rest.split_at_mut(n);
+        let row1 = &mut rest[..n];
+        let mut acc0 = load_block::<S, T, NV, false>(s, &row0[j0..j0 + len], m);
+        let mut acc1 = load_block::<S, T, NV, false>(s, &row1[j0..j0 + len], m);
+        sub_rows2::<S, T, NV, false>(
+            s,
+            &mut acc0,
+            &mut acc1,
+            &row0[..i],
+            &row1[..i],
+            above,
+            n,
+            j0,
+            len,
+            m,
+        );
+        store_block::<S, T, NV, false>(s, &mut row0[j0..j0 + len], m, &acc0);
+        store_block::<S, T, NV, false>(s, &mut row1[j0..j0 + len], m, &acc1);
+    }
+
+    /// The pivot of row `i` (accumulated in `u[i][i]`), its reciprocal square root on the
+    /// diagonal, the row scaled by it and copied into column `i` of L.
+    #[inline(always)]
+    fn finish_cholesky_row<T: Scalar>(
+        u: &mut [T],
+        n: usize,
+        i: usize,
+        shift: T,
+        tol: T,
+        max_diag: T,
+    ) -> Result<(), (usize, T)> {
+        let pivot = u[i * n + i] + shift;
+        // `!(pivot > tol)` also catches NaN.
+        if !(pivot > tol) || max_diag == T::ZERO {
+            return Err((i, pivot));
+        }
+        let inv = T::ONE / pivot.sqrt();
+        let (head, below) = u.split_at_mut((i + 1) * n);
+        let row = &mut head[i * n + i..];
+        row[0] = inv;
+        for (v, lower) in row[1..].iter_mut().zip(below.chunks_exact_mut(n)) {
+            *v *= inv;
+            lower[i] = *v;
+        }
+        Ok(())
     }
 
     #[inline(always)]
@@ -612,26 +761,37 @@ pub(crate) mod imp {
         u.copy_from_slice(p);
         // Row by row (left-looking, "up-looking"): row i of U is P's row i minus the
         // contributions of the rows above it, accumulated in registers a block at a time,
-        // then scaled by its pivot; its transpose goes into column i of L.
-        for i in 0..n {
-            let mut j0 = i;
-            while j0 < n {
-                let (nv, len) = block::<S, T>(j0, n);
-                by_width!(nv, cholesky_block::<S, T>(s, u, n, i, j0, len));
-                j0 += len;
-            }
-            let pivot = u[i * n + i] + shift;
-            // `!(pivot > tol)` also catches NaN.
-            if !(pivot > tol) || max_diag == T::ZERO {
-                return Err((i, pivot));
-            }
-            let inv = T::ONE / pivot.sqrt();
-            let (head, below) = u.split_at_mut((i + 1) * n);
-            let row = &mut head[i * n + i..];
-            row[0] = inv;
-            for (v, lower) in row[1..].iter_mut().zip(below.chunks_exact_mut(n)) {
-                *v *= inv;
-                lower[i] = *v;
+        // then scaled by its pivot; its transpose goes into column i of L. Rows go in pairs
+        // while the blocks are small enough for both rows' accumulators to stay in
+        // registers: the rows above are then loaded once for the two.
+        let mut i = 0;
+        while i < n {
+            let (nv, _) = block::<S, T>(i, n);
+            if i + 1 < n && nv <= PAIR {
+                let mut j0 = i;
+                while j0 < n {
+                    let (nv, len) = block::<S, T>(j0, n);
+                    by_width!(nv, cholesky_pair_block::<S, T>(s, u, n, i, j0, len));
+                    j0 += len;
+                }
+                finish_cholesky_row(u, n, i, shift, tol, max_diag)?;
+                // Row i+1 still lacks row i's contribution, and its entry in column i (its
+                // L[i+1][i], just written) was overwritten by the pair's store.
+                let l = u[(i + 1) * n + i];
+                let (head, below) = u.split_at_mut((i + 1) * n);
+                let row_i = &head[i * n + i + 1..i * n + n];
+                axpy(s, -l, row_i, &mut below[i + 1..n]);
+                finish_cholesky_row(u, n, i + 1, shift, tol, max_diag)?;
+                i += 2;
+            } else {
+                let mut j0 = i;
+                while j0 < n {
+                    let (nv, len) = block::<S, T>(j0, n);
+                    by_width!(nv, cholesky_block::<S, T>(s, u, n, i, j0, len));
+                    j0 += len;
+                }
+                finish_cholesky_row(u, n, i, shift, tol, max_diag)?;
+                i += 1;
             }
         }
         Ok(())
@@ -743,10 +903,27 @@ pub(crate) mod imp {
         }
     }
 
+    /// The blocks of the columns `from..m` of a row (each at most [`BLOCK`] vectors) and
+    /// their lengths, for a row of `m` entries; with `FULL`, `m` is a multiple of the width
+    /// (a padded row) and the blocks start at a multiple of it.
+    #[inline(always)]
+    fn blocks<S: Copy, T: Lanes<S>, const FULL: bool>(
+        from: usize,
+        m: usize,
+    ) -> impl Iterator<Item = (usize, usize, usize)> {
+        let w = T::WIDTH;
+        let start = if FULL { from / w * w } else { from };
+        let step = BLOCK * w;
+        (start..m).step_by(step).map(move |j0| {
+            let len = (m - j0).min(step);
+            (len.div_ceil(w), j0, len)
+        })
+    }
+
     /// One block of row `i` of `B = L^-1 B` for the row-major `b` (stride `m`): the
     /// right-hand sides side by side, accumulated in registers over `k < i`.
     #[inline(always)]
-    fn trsm_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+    fn trsm_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         u: &[T],
         n: usize,
@@ -760,20 +937,51 @@ pub(crate) mod imp {
         let mask = T::vmask(s, len - (NV - 1) * w);
         let (above, rest) = b.split_at_mut(i * m);
         let row = &mut rest[j0..j0 + len];
-        let mut acc = load_block::<S, T, NV>(s, row, mask);
-        sub_rows::<S, T, NV>(s, &mut acc, &u[i * n..i * n + i], above, m, j0, len, mask);
+        let mut acc = load_block::<S, T, NV, FULL>(s, row, mask);
+        sub_rows::<S, T, NV, FULL>(s, &mut acc, &u[i * n..i * n + i], above, m, j0, len, mask);
         let inv = T::vsplat(s, u[i * n + i]);
         for a in acc.iter_mut() {
             *a = T::vmul(s, *a, inv);
         }
-        store_block::<S, T, NV>(s, row, mask, &acc);
+        store_block::<S, T, NV, FULL>(s, row, mask, &acc);
+    }
+
+    /// Rows `i` and `i + 1` of `B = L^-1 B` (the whole row, one block) accumulated together
+    /// over `k < i`, then row `i` finished and its contribution to row `i + 1` added.
+    #[inline(always)]
+    fn trsm_pair<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
+        s: S,
+        u: &[T],
+        n: usize,
+        b: &mut [T],
+        m: usize,
+        i: usize,
+    ) {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, m - (NV - 1) * w);
+        let (above, rest) = b.split_at_mut(i * m);
+        let (row0, rest) = rest.split_at_mut(m);
+        let row1 = &mut rest[..m];
+        let mut acc0 = load_block::<S, T, NV, FULL>(s, row0, mask);
+        let mut acc1 = load_block::<S, T, NV, FULL>(s, row1, mask);
+        let (l0, l1) = (&u[i * n..i * n + i], &u[(i + 1) * n..(i + 1) * n + i]);
+        sub_rows2::<S, T, NV, FULL>(s, &mut acc0, &mut acc1, l0, l1, above, m, 0, m, mask);
+        let inv0 = T::vsplat(s, u[i * n + i]);
+        let link = T::vsplat(s, u[(i + 1) * n + i]);
+        let inv1 = T::vsplat(s, u[(i + 1) * n + i + 1]);
+        for t in 0..NV {
+            acc0[t] = T::vmul(s, acc0[t], inv0);
+            acc1[t] = T::vmul(s, T::vneg_mul_add(s, link, acc0[t], acc1[t]), inv1);
+        }
+        store_block::<S, T, NV, FULL>(s, row0, mask, &acc0);
+        store_block::<S, T, NV, FULL>(s, row1, mask, &acc1);
     }
 
     /// `out[0..NV] = sum_i v[i] B[first + i][block]` for the row-major `b` (stride `m`):
     /// accumulated in registers, two sets in turn so that consecutive rows do not wait on
     /// each other's adds.
     #[inline(always)]
-    fn weighted_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+    fn weighted_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         b: &[T],
         m: usize,
@@ -785,28 +993,16 @@ pub(crate) mod imp {
     ) -> [V<S, T>; NV] {
         let mut even = [T::vzero(s); NV];
         let mut odd = [T::vzero(s); NV];
-        let mut pairs = v.chunks_exact(2);
-        let mut i = first;
-        for pair in &mut pairs {
-            sub_block::<S, T, NV>(
-                s,
-                &mut even,
-                -pair[0],
-                &b[i * m + j0..i * m + j0 + len],
-                mask,
-            );
-            let i1 = i + 1;
-            sub_block::<S, T, NV>(
-                s,
-                &mut odd,
-                -pair[1],
-                &b[i1 * m + j0..i1 * m + j0 + len],
-                mask,
-            );
-            i += 2;
+        let rows = b[first * m..(first + v.len()) * m].chunks_exact(m);
+        let mut pairs = rows.zip(v);
+        while let (Some((r0, &v0)), Some((r1, &v1))) = (pairs.next(), pairs.next()) {
+            sub_block::<S, T, NV, FULL>(s, &mut even, -v0, &r0[j0..j0 + len], mask);
+            sub_block::<S, T, NV, FULL>(s, &mut odd, -v1, &r1[j0..j0 + len], mask);
         }
-        if let [last] = pairs.remainder() {
-            sub_block::<S, T, NV>(s, &mut even, -*last, &b[i * m + j0..i * m + j0 + len], mask);
+        if v.len() % 2 == 1 {
+            let k = first + v.len() - 1;
+            let vk = v[v.len() - 1];
+            sub_block::<S, T, NV, FULL>(s, &mut even, -vk, &b[k * m + j0..k * m + j0 + len], mask);
         }
         for (e, o) in even.iter_mut().zip(odd) {
             *e = T::vadd(s, *e, o);
@@ -819,7 +1015,7 @@ pub(crate) mod imp {
     /// columns' sums of squares over rows `first + 1..` (after the update) into `tails`, the
     /// next step's dependency test.
     #[inline(always)]
-    fn reflect_columns<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+    fn reflect_columns<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         b: &mut [T],
         m: usize,
@@ -829,37 +1025,54 @@ pub(crate) mod imp {
         j0: usize,
         len: usize,
         tails: &mut [T],
+        mut next: Option<(usize, &mut [T])>,
     ) {
         let w = T::WIDTH;
         let mask = T::vmask(s, len - (NV - 1) * w);
-        let mut wt = weighted_rows::<S, T, NV>(s, b, m, first, v, j0, len, mask);
+        let mut wt = weighted_rows::<S, T, NV, FULL>(s, b, m, first, v, j0, len, mask);
         let tv = T::vsplat(s, tau);
         for a in wt.iter_mut() {
             *a = T::vmul(s, *a, tv);
         }
+        // The next column to be pivoted on, if it is in this block, is also written out in
+        // scalar (rows first..), computed from the values before the vector store: reading it
+        // back from `b` right after the store would wait on the store.
+        let mut t_next = T::ZERO;
+        let next_lane = match next {
+            Some((c, _)) if (j0..j0 + len).contains(&c) => {
+                let mut lanes = [T::ZERO; 8 * BLOCK * 2];
+                T::vstore_block::<NV, false>(s, &mut lanes[..len], mask, &wt);
+                t_next = lanes[c - j0];
+                Some(c - j0)
+            }
+            _ => None,
+        };
         let mut squares = [T::vzero(s); NV];
         let rows = b[first * m..(first + v.len()) * m].chunks_exact_mut(m);
         for (k, (row, &vk)) in rows.zip(v).enumerate() {
             let row = &mut row[j0..j0 + len];
-            let mut acc = load_block::<S, T, NV>(s, row, mask);
+            if let (Some(lane), Some((_, out))) = (next_lane, next.as_mut()) {
+                out[first + k] = row[lane] - vk * t_next;
+            }
+            let mut acc = load_block::<S, T, NV, FULL>(s, row, mask);
             let f = T::vsplat(s, vk);
             for (a, x) in acc.iter_mut().zip(wt) {
                 *a = T::vneg_mul_add(s, f, x, *a);
             }
-            store_block::<S, T, NV>(s, row, mask, &acc);
+            store_block::<S, T, NV, FULL>(s, row, mask, &acc);
             if k > 0 {
                 for (q, a) in squares.iter_mut().zip(acc) {
                     *q = T::vmul_add(s, a, a, *q);
                 }
             }
         }
-        store_block::<S, T, NV>(s, &mut tails[j0..j0 + len], mask, &squares);
+        store_block::<S, T, NV, FULL>(s, &mut tails[j0..j0 + len], mask, &squares);
     }
 
     /// `out[c] = sum_i B[i][c]^2` over rows `from..to` of the row-major `b` (stride `m`), all
     /// columns at once.
     #[inline(always)]
-    fn column_squares<S: Copy, T: Scalar + Lanes<S>>(
+    fn column_squares<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
         s: S,
         b: &[T],
         m: usize,
@@ -867,19 +1080,16 @@ pub(crate) mod imp {
         to: usize,
         out: &mut [T],
     ) {
-        let mut j0 = 0;
-        while j0 < m {
-            let (nv, len) = block::<S, T>(j0, m);
+        for (nv, j0, len) in blocks::<S, T, FULL>(0, m) {
             by_width!(
                 nv,
-                column_squares_block::<S, T>(s, b, m, from, to, j0, len, out)
+                column_squares_block::<S, T, FULL>(s, b, m, from, to, j0, len, out)
             );
-            j0 += len;
         }
     }
 
     #[inline(always)]
-    fn column_squares_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+    fn column_squares_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
         b: &[T],
         m: usize,
@@ -893,12 +1103,12 @@ pub(crate) mod imp {
         let mask = T::vmask(s, len - (NV - 1) * w);
         let mut squares = [T::vzero(s); NV];
         for row in b[from * m..to * m].chunks_exact(m) {
-            let x = load_block::<S, T, NV>(s, &row[j0..j0 + len], mask);
+            let x = load_block::<S, T, NV, FULL>(s, &row[j0..j0 + len], mask);
             for (q, a) in squares.iter_mut().zip(x) {
                 *q = T::vmul_add(s, a, a, *q);
             }
         }
-        store_block::<S, T, NV>(s, &mut out[j0..j0 + len], mask, &squares);
+        store_block::<S, T, NV, FULL>(s, &mut out[j0..j0 + len], mask, &squares);
     }
 
     /// `out[i] = B[i][c]`: one column of the row-major `b`, one entry at a time (a vector
@@ -930,9 +1140,11 @@ pub(crate) mod imp {
         }
     }
 
-    /// [`reflect_columns`] over all columns `from..m`, a block at a time.
+    /// [`reflect_columns`] over all columns `from..m`, a block at a time (with `FULL`, from
+    /// the multiple of the width below `from`: the columns before `from` are finished and
+    /// never read again, and padded rows have room for whole vectors).
     #[inline(always)]
-    fn reflect_all_columns<S: Copy, T: Scalar + Lanes<S>>(
+    fn reflect_all_columns<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
         s: S,
         b: &mut [T],
         m: usize,
@@ -941,15 +1153,14 @@ pub(crate) mod imp {
         tau: T,
         from: usize,
         tails: &mut [T],
+        mut next: Option<(usize, &mut [T])>,
     ) {
-        let mut j0 = from;
-        while j0 < m {
-            let (nv, len) = block::<S, T>(j0, m);
+        for (nv, j0, len) in blocks::<S, T, FULL>(from, m) {
+            let here = next.as_mut().map(|(c, out)| (*c, &mut **out));
             by_width!(
                 nv,
-                reflect_columns::<S, T>(s, b, m, first, v, tau, j0, len, tails)
+                reflect_columns::<S, T, FULL>(s, b, m, first, v, tau, j0, len, tails, here)
             );
-            j0 += len;
         }
     }
 
@@ -986,68 +1197,165 @@ pub(crate) mod imp {
         let mut q = 0;
         let mut next = 0;
         // Batches of rows that fit in the free columns of R (one batch unless me > n and
-        // rows were skipped). Each batch is B = U^-T A_batch' (n x m), kept row-major: the
-        // batch's right-hand sides side by side, so that the triangular solve and the
-        // reflectors work on rows of B in registers, with no sums across lanes.
+        // rows were skipped).
         while next < me && q < n {
             let m = (me - next).min(n - q);
-            let b = &mut scratch[..n * m];
-            for (c, row) in a[next * n..(next + m) * n].chunks_exact(n).enumerate() {
-                for (brow, &v) in b.chunks_exact_mut(m).zip(row) {
-                    brow[c] = v;
-                }
-            }
-            for i in 0..n {
-                let mut j0 = 0;
-                while j0 < m {
-                    let (nv, len) = block::<S, T>(j0, m);
-                    by_width!(nv, trsm_block::<S, T>(s, u, n, b, m, i, j0, len));
-                    j0 += len;
-                }
-            }
-            // The columns' lengths, for the dependency test; `tails` holds the sums of
-            // squares of the rows below the next pivot (kept up to date by the reflectors).
-            let tails = &mut tails[..m];
-            column_squares(s, b, m, 0, n, tails);
-            let lengths = &mut norms[..m];
-            for c in 0..m {
-                lengths[c] = checked_root(tails[c], b, m, c, 0, n);
-            }
-            // The reflectors of earlier batches (vector (1, r[k+1..n]) of column k).
-            if q > 0 {
-                for k in 0..q {
-                    let col = &mut r[k * n..k * n + n];
-                    let head = col[k];
-                    col[k] = T::ONE;
-                    reflect_all_columns(s, b, m, k, &col[k..n], tau[k], 0, tails);
-                    col[k] = head;
-                }
-                column_squares(s, b, m, q, n, tails);
-            }
-            // Right-looking Householder QR of the batch, skipping dependent columns; a column
-            // that is kept becomes column q of R (R[0..q][q] above, beta at q, the reflector's
-            // vector below), and its reflector goes onto the batch's later columns.
-            for c in 0..m {
-                if q >= n {
-                    break;
-                }
-                let tail = checked_root(tails[c], b, m, c, q, n);
-                if !(tail > dependency * lengths[c]) {
-                    continue;
-                }
-                let col = &mut r[q * n..q * n + n];
-                gather_column(b, m, c, col);
-                tau[q] = make_reflector(&mut col[q..], tail);
-                if c + 1 < m {
-                    let beta = col[q];
-                    col[q] = T::ONE;
-                    reflect_all_columns(s, b, m, q, &col[q..n], tau[q], c + 1, tails);
-                    col[q] = beta;
-                }
-                accepted[next + c] = true;
-                q += 1;
-            }
+            // Rows of B padded to whole vectors where the scratch has room: no masked loads
+            // or stores then.
+            let padded = m.next_multiple_of(T::WIDTH);
+            let rows = &a[next * n..(next + m) * n];
+            q = if (n + 1) * padded <= scratch.len() {
+                // The padded tails (one per column of B) after B in the scratch.
+                let (b, padded_tails) = scratch.split_at_mut(n * padded);
+                equality_batch::<S, T, true>(
+                    s,
+                    u,
+                    n,
+                    rows,
+                    m,
+                    padded,
+                    r,
+                    tau,
+                    &mut accepted[next..next + m],
+                    dependency,
+                    b,
+                    norms,
+                    padded_tails,
+                    q,
+                )
+            } else {
+                equality_batch::<S, T, false>(
+                    s,
+                    u,
+                    n,
+                    rows,
+                    m,
+                    m,
+                    r,
+                    tau,
+                    &mut accepted[next..next + m],
+                    dependency,
+                    scratch,
+                    norms,
+                    tails,
+                    q,
+                )
+            };
             next += m;
+        }
+        q
+    }
+
+    /// One batch of `m` equality rows `a` (row-major, `m x n`) onto the `q` columns of R
+    /// made so far; returns the new number of columns. `B = U^-T A'` is kept row-major with
+    /// stride `sb >= m` (the batch's right-hand sides side by side), so that the triangular
+    /// solve and the reflectors work on rows of B in registers, with no sums across lanes.
+    #[inline(always)]
+    fn equality_batch<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
+        s: S,
+        u: &[T],
+        n: usize,
+        a: &[T],
+        m: usize,
+        sb: usize,
+        r: &mut [T],
+        tau: &mut [T],
+        accepted: &mut [bool],
+        dependency: T,
+        scratch: &mut [T],
+        norms: &mut [T],
+        tails: &mut [T],
+        mut q: usize,
+    ) -> usize {
+        let b = &mut scratch[..n * sb];
+        for brow in b.chunks_exact_mut(sb) {
+            brow[m..].fill(T::ZERO);
+        }
+        for (c, row) in a.chunks_exact(n).enumerate() {
+            for (brow, &v) in b.chunks_exact_mut(sb).zip(row) {
+                brow[c] = v;
+            }
+        }
+        // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
+        let (nv_row, _) = block::<S, T>(0, sb);
+        let mut i = 0;
+        while i < n {
+            if i + 1 < n && nv_row <= PAIR && sb <= BLOCK * T::WIDTH {
+                by_width!(nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
+                i += 2;
+            } else {
+                for (nv, j0, len) in blocks::<S, T, FULL>(0, sb) {
+                    by_width!(nv, trsm_block::<S, T, FULL>(s, u, n, b, sb, i, j0, len));
+                }
+                i += 1;
+            }
+        }
+        // The columns' lengths, for the dependency test; `tails` holds the sums of squares
+        // of the rows below the next pivot (kept up to date by the reflectors).
+        let tails = &mut tails[..sb];
+        column_squares::<S, T, FULL>(s, b, sb, 0, n, tails);
+        let lengths = &mut norms[..m];
+        for c in 0..m {
+            lengths[c] = checked_root(tails[c], b, sb, c, 0, n);
+        }
+        // The reflectors of earlier batches (vector (1, r[k+1..n]) of column k).
+        if q > 0 {
+            for k in 0..q {
+                let col = &mut r[k * n..k * n + n];
+                let head = col[k];
+                col[k] = T::ONE;
+                reflect_all_columns::<S, T, FULL>(s, b, sb, k, &col[k..n], tau[k], 0, tails, None);
+                col[k] = head;
+            }
+            column_squares::<S, T, FULL>(s, b, sb, q, n, tails);
+        }
+        // Right-looking Householder QR of the batch, skipping dependent columns; a column
+        // that is kept becomes column q of R (R[0..q][q] above, beta at q, the reflector's
+        // vector below), and its reflector goes onto the batch's later columns.
+        let mut prepared: Option<usize> = None;
+        for c in 0..m {
+            if q >= n {
+                break;
+            }
+            let tail = checked_root(tails[c], b, sb, c, q, n);
+            if !(tail > dependency * lengths[c]) {
+                continue;
+            }
+            // Column c of B into column q of R: rows below q were written out by the last
+            // reflector's pass when it was the next column (see `reflect_columns`).
+            let (done, rest) = r.split_at_mut((q + 1) * n);
+            let col = &mut done[q * n..];
+            if prepared == Some(c) {
+                gather_column(&b[..(q - 1) * sb], sb, c, &mut col[..q - 1]);
+            } else {
+                gather_column(b, sb, c, col);
+            }
+            tau[q] = make_reflector(&mut col[q..], tail);
+            prepared = None;
+            if c + 1 < m {
+                let beta = col[q];
+                col[q] = T::ONE;
+                let next = if q + 1 < n {
+                    prepared = Some(c + 1);
+                    Some((c + 1, &mut rest[..n]))
+                } else {
+                    None
+                };
+                reflect_all_columns::<S, T, FULL>(
+                    s,
+                    b,
+                    sb,
+                    q,
+                    &col[q..n],
+                    tau[q],
+                    c + 1,
+                    tails,
+                    next,
+                );
+                col[q] = beta;
+            }
+            accepted[c] = true;
+            q += 1;
         }
         q
     }
@@ -1372,3 +1680,6 @@ mod profile {
         });
     }
 }
+
+#[cfg(test)]
+mod agreement;

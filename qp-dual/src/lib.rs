@@ -15,8 +15,9 @@
 //! - `DynSolver` (feature `alloc`) allocates one workspace for maximum sizes up front and
 //!   then solves any problem that fits without allocating.
 //!
-//! Both run the same algorithm, written once over slices and a dimension type (a compile-time
-//! constant for the fixed-size solver), on buffers defined once for both. A solve returns a
+//! Both run the same algorithm, written once over slices and over the scalar ([`Real`]:
+//! `f64` by default, `f32` for single-precision FPUs), on buffers defined once for both, with
+//! kernels chosen at run time for the CPU ([`SimdLevel`]). A solve returns a
 //! [`Solution`] (x, multipliers in OSQP's sign convention, active set, objective,
 //! iterations, and the [`Status`] that says what it holds) or a [`SolveError`] that says why
 //! not: infeasible (with the row at fault and a Farkas certificate), unbounded (with a

@@ -11,6 +11,7 @@ use alloc::vec::Vec;
 
 use crate::dynamic::DynSolver;
 use crate::problem::Problem;
+use crate::scalar::Real;
 
 /// A QP in owned row-major vectors (see [`Problem`] for the meaning and the lengths of each
 /// array). Infinite sides of `l, u, lb, ub` are stored as `±inf`; `lb` and `ub` are either
@@ -27,43 +28,51 @@ use crate::problem::Problem;
 /// let sol = solver.solve(&qp.as_problem()).unwrap();
 /// assert!((sol.x[0] - 0.5).abs() < 1e-12 && (sol.x[1] - 0.5).abs() < 1e-12);
 /// ```
+///
+/// In single precision, `DenseProblem<f32>`; [`DenseProblem::cast`] converts between the two.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct DenseProblem {
+pub struct DenseProblem<T = f64> {
     /// Number of variables.
     pub n: usize,
     /// Hessian, `n * n`, row-major.
-    pub p: Vec<f64>,
+    pub p: Vec<T>,
     /// Linear cost, `n`.
-    pub q: Vec<f64>,
+    pub q: Vec<T>,
     /// Equality matrix, `me * n`, row-major.
-    pub a: Vec<f64>,
+    pub a: Vec<T>,
     /// Equality right-hand side, `me`.
-    pub b: Vec<f64>,
+    pub b: Vec<T>,
     /// Inequality matrix, `mi * n`, row-major.
-    pub c: Vec<f64>,
+    pub c: Vec<T>,
     /// Lower sides, `mi`.
-    pub l: Vec<f64>,
+    pub l: Vec<T>,
     /// Upper sides, `mi`.
-    pub u: Vec<f64>,
+    pub u: Vec<T>,
     /// Lower bounds: empty or `n`.
-    pub lb: Vec<f64>,
+    pub lb: Vec<T>,
     /// Upper bounds: empty or `n`.
-    pub ub: Vec<f64>,
+    pub ub: Vec<T>,
 }
 
-impl DenseProblem {
+impl<T: Real> DenseProblem<T> {
     /// `n` variables, `P = 0`, `q = 0`, no rows and no bounds.
     pub fn new(n: usize) -> Self {
         DenseProblem {
             n,
-            p: vec![0.0; n * n],
-            q: vec![0.0; n],
-            ..DenseProblem::default()
+            p: vec![T::ZERO; n * n],
+            q: vec![T::ZERO; n],
+            a: Vec::new(),
+            b: Vec::new(),
+            c: Vec::new(),
+            l: Vec::new(),
+            u: Vec::new(),
+            lb: Vec::new(),
+            ub: Vec::new(),
         }
     }
 
     /// A copy of a borrowed problem.
-    pub fn from_problem(problem: &Problem) -> Self {
+    pub fn from_problem(problem: &Problem<T>) -> Self {
         DenseProblem {
             n: problem.n,
             p: problem.p.to_vec(),
@@ -79,7 +88,7 @@ impl DenseProblem {
     }
 
     /// The slice view the solvers read.
-    pub fn as_problem(&self) -> Problem<'_> {
+    pub fn as_problem(&self) -> Problem<'_, T> {
         Problem {
             n: self.n,
             p: &self.p,
@@ -105,14 +114,14 @@ impl DenseProblem {
     }
 
     /// Appends the equality row `row' x = rhs` (`row` should have `n` entries).
-    pub fn push_equality(&mut self, row: &[f64], rhs: f64) {
+    pub fn push_equality(&mut self, row: &[T], rhs: T) {
         self.a.extend_from_slice(row);
         self.b.push(rhs);
     }
 
     /// Appends the inequality row `lower <= row' x <= upper` (`row` should have `n` entries;
     /// `±inf` for an absent side).
-    pub fn push_inequality(&mut self, row: &[f64], lower: f64, upper: f64) {
+    pub fn push_inequality(&mut self, row: &[T], lower: T, upper: T) {
         self.c.extend_from_slice(row);
         self.l.push(lower);
         self.u.push(upper);
@@ -120,13 +129,13 @@ impl DenseProblem {
 
     /// Sets bound `lower <= x[j] <= upper`, creating infinite bounds on every variable first
     /// if the problem had none. Does nothing if `j >= n`.
-    pub fn set_bound(&mut self, j: usize, lower: f64, upper: f64) {
+    pub fn set_bound(&mut self, j: usize, lower: T, upper: T) {
         if j >= self.n {
             return;
         }
         if self.lb.is_empty() && self.ub.is_empty() {
-            self.lb = vec![f64::NEG_INFINITY; self.n];
-            self.ub = vec![f64::INFINITY; self.n];
+            self.lb = vec![T::NEG_INFINITY; self.n];
+            self.ub = vec![T::INFINITY; self.n];
         }
         if let (Some(lo), Some(hi)) = (self.lb.get_mut(j), self.ub.get_mut(j)) {
             *lo = lower;
@@ -135,13 +144,43 @@ impl DenseProblem {
     }
 
     /// A [`DynSolver`] sized exactly for this problem.
-    pub fn solver(&self) -> DynSolver {
-        DynSolver::new(self.n, self.me(), self.mi())
+    pub fn solver(&self) -> DynSolver<T> {
+        DynSolver::with_capacity(self.n, self.me(), self.mi())
+    }
+
+    /// The same problem in another precision (each entry rounded to the nearest `U`;
+    /// infinities stay infinite). For example, to solve an `f64` problem in single
+    /// precision:
+    ///
+    /// ```
+    /// use qp_dual::DenseProblem;
+    /// let mut qp = DenseProblem::new(1);
+    /// qp.p = vec![2.0];
+    /// qp.q = vec![-1.0];
+    /// let single: DenseProblem<f32> = qp.cast();
+    /// let mut solver = single.solver();
+    /// let sol = solver.solve(&single.as_problem()).unwrap();
+    /// assert!((sol.x[0] - 0.5).abs() < 1e-6);
+    /// ```
+    pub fn cast<U: Real>(&self) -> DenseProblem<U> {
+        let cast = |v: &[T]| v.iter().map(|x| U::from_f64(x.to_f64())).collect();
+        DenseProblem {
+            n: self.n,
+            p: cast(&self.p),
+            q: cast(&self.q),
+            a: cast(&self.a),
+            b: cast(&self.b),
+            c: cast(&self.c),
+            l: cast(&self.l),
+            u: cast(&self.u),
+            lb: cast(&self.lb),
+            ub: cast(&self.ub),
+        }
     }
 }
 
-impl From<&Problem<'_>> for DenseProblem {
-    fn from(problem: &Problem<'_>) -> Self {
+impl<T: Real> From<&Problem<'_, T>> for DenseProblem<T> {
+    fn from(problem: &Problem<'_, T>) -> Self {
         DenseProblem::from_problem(problem)
     }
 }

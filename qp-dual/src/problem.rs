@@ -192,8 +192,21 @@ fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
 
 fn check_symmetric<T: Real>(n: usize, p: &[T]) -> Result<(), InputError> {
     // Relative to the largest entry; one branch-free pass, then a search only if something
-    // is off.
-    let scale = p.iter().fold(T::ZERO, |m, v| m.max(v.abs()));
+    // is off. `p` is finite here, so a plain comparison is a max (four of them at a time:
+    // one running max would wait on every comparison).
+    let mut big = [T::ZERO; 4];
+    let chunks = p.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..4 {
+            let a = c[k].abs();
+            big[k] = if a > big[k] { a } else { big[k] };
+        }
+    }
+    for &v in rest {
+        big[0] = big[0].max(v.abs());
+    }
+    let scale = big[0].max(big[1]).max(big[2].max(big[3]));
     let tol = T::from_f64(SYMMETRY_TOLERANCE).max(T::from_f64(1e3) * T::EPSILON) * scale;
     // Fast path: the sum of squared differences bounds the largest one.
     // Four independent sums: one running sum would wait on every add's latency.

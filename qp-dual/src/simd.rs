@@ -36,6 +36,20 @@ pub trait Lanes<S: Copy>: Copy + Sized {
     fn vload_mask(s: S, x: &[Self], m: Self::M) -> Self::V;
     /// Stores the masked lanes into `x` (panics if `x` is shorter than the mask).
     fn vstore_mask(s: S, x: &mut [Self], m: Self::M, v: Self::V);
+    /// `NV` consecutive vectors from `x`, the last one masked by `m` unless `FULL`; one
+    /// bounds check for all of them (panics if `x` is shorter than they need).
+    fn vload_block<const NV: usize, const FULL: bool>(
+        s: S,
+        x: &[Self],
+        m: Self::M,
+    ) -> [Self::V; NV];
+    /// Stores `NV` consecutive vectors into `x` as [`Lanes::vload_block`] loads them.
+    fn vstore_block<const NV: usize, const FULL: bool>(
+        s: S,
+        x: &mut [Self],
+        m: Self::M,
+        v: &[Self::V; NV],
+    );
     /// Stores all lanes into the first `WIDTH` entries of `x` (panics if `x` is shorter).
     fn vstore(s: S, x: &mut [Self], v: Self::V);
     /// Stores the first `min(x.len(), WIDTH)` lanes into `x`.
@@ -89,6 +103,37 @@ macro_rules! portable {
                 v
             }
             type M = usize;
+            #[inline(always)]
+            fn vload_block<const NV: usize, const FULL: bool>(
+                s: Portable,
+                x: &[Self],
+                m: usize,
+            ) -> [Self::V; NV] {
+                let mut v = [[0.0; 4]; NV];
+                for (t, vt) in v.iter_mut().enumerate() {
+                    *vt = if FULL || t + 1 < NV {
+                        Self::vload(s, &x[4 * t..])
+                    } else {
+                        Self::vload_mask(s, &x[4 * t..], m)
+                    };
+                }
+                v
+            }
+            #[inline(always)]
+            fn vstore_block<const NV: usize, const FULL: bool>(
+                s: Portable,
+                x: &mut [Self],
+                m: usize,
+                v: &[Self::V; NV],
+            ) {
+                for (t, vt) in v.iter().enumerate() {
+                    if FULL || t + 1 < NV {
+                        Self::vstore(s, &mut x[4 * t..], *vt);
+                    } else {
+                        Self::vstore_mask(s, &mut x[4 * t..], m, *vt);
+                    }
+                }
+            }
             #[inline(always)]
             fn vmask(_: Portable, len: usize) -> usize {
                 len.min(4)
@@ -402,6 +447,51 @@ mod x86 {
         const WIDTH: usize = 4;
         type M = (__m256i, usize);
         #[inline(always)]
+        fn vload_block<const NV: usize, const FULL: bool>(
+            _: Avx2,
+            x: &[Self],
+            m: Self::M,
+        ) -> [Self::V; NV] {
+            let need = (NV - 1) * 4 + if FULL { 4 } else { m.1 };
+            let x = &x[..need];
+            let p = x.as_ptr();
+            // SAFETY: see above; `x` has `need` entries: the full vectors read entries
+            // `4 t..4 (t + 1)` for `t < NV - 1` (or `< NV` with FULL), below `need`, and the
+            // masked one only the `m.1` lanes after `4 (NV - 1)`.
+            unsafe {
+                let mut v = [_mm256_loadu_pd(p); NV];
+                for (t, vt) in v.iter_mut().enumerate() {
+                    *vt = if FULL || t + 1 < NV {
+                        _mm256_loadu_pd(p.add(4 * t))
+                    } else {
+                        _mm256_maskload_pd(p.add(4 * t), m.0)
+                    };
+                }
+                v
+            }
+        }
+        #[inline(always)]
+        fn vstore_block<const NV: usize, const FULL: bool>(
+            _: Avx2,
+            x: &mut [Self],
+            m: Self::M,
+            v: &[Self::V; NV],
+        ) {
+            let need = (NV - 1) * 4 + if FULL { 4 } else { m.1 };
+            let x = &mut x[..need];
+            let p = x.as_mut_ptr();
+            // SAFETY: as for `vload_block`: every lane written is below `need`.
+            unsafe {
+                for (t, vt) in v.iter().enumerate() {
+                    if FULL || t + 1 < NV {
+                        _mm256_storeu_pd(p.add(4 * t), *vt);
+                    } else {
+                        _mm256_maskstore_pd(p.add(4 * t), m.0, *vt);
+                    }
+                }
+            }
+        }
+        #[inline(always)]
         fn vmask(s: Avx2, len: usize) -> (__m256i, usize) {
             (mask_pd(s, len), len.min(4))
         }
@@ -508,6 +598,51 @@ mod x86 {
         type V = __m256;
         const WIDTH: usize = 8;
         type M = (__m256i, usize);
+        #[inline(always)]
+        fn vload_block<const NV: usize, const FULL: bool>(
+            _: Avx2,
+            x: &[Self],
+            m: Self::M,
+        ) -> [Self::V; NV] {
+            let need = (NV - 1) * 8 + if FULL { 8 } else { m.1 };
+            let x = &x[..need];
+            let p = x.as_ptr();
+            // SAFETY: see above; `x` has `need` entries: the full vectors read entries
+            // `8 t..8 (t + 1)` for `t < NV - 1` (or `< NV` with FULL), below `need`, and the
+            // masked one only the `m.1` lanes after `8 (NV - 1)`.
+            unsafe {
+                let mut v = [_mm256_loadu_ps(p); NV];
+                for (t, vt) in v.iter_mut().enumerate() {
+                    *vt = if FULL || t + 1 < NV {
+                        _mm256_loadu_ps(p.add(8 * t))
+                    } else {
+                        _mm256_maskload_ps(p.add(8 * t), m.0)
+                    };
+                }
+                v
+            }
+        }
+        #[inline(always)]
+        fn vstore_block<const NV: usize, const FULL: bool>(
+            _: Avx2,
+            x: &mut [Self],
+            m: Self::M,
+            v: &[Self::V; NV],
+        ) {
+            let need = (NV - 1) * 8 + if FULL { 8 } else { m.1 };
+            let x = &mut x[..need];
+            let p = x.as_mut_ptr();
+            // SAFETY: as for `vload_block`: every lane written is below `need`.
+            unsafe {
+                for (t, vt) in v.iter().enumerate() {
+                    if FULL || t + 1 < NV {
+                        _mm256_storeu_ps(p.add(8 * t), *vt);
+                    } else {
+                        _mm256_maskstore_ps(p.add(8 * t), m.0, *vt);
+                    }
+                }
+            }
+        }
         #[inline(always)]
         fn vmask(s: Avx2, len: usize) -> (__m256i, usize) {
             (mask_ps(s, len), len.min(8))
@@ -625,6 +760,51 @@ mod x86 {
         const WIDTH: usize = 8;
         type M = (__mmask8, usize);
         #[inline(always)]
+        fn vload_block<const NV: usize, const FULL: bool>(
+            _: Avx512,
+            x: &[Self],
+            m: Self::M,
+        ) -> [Self::V; NV] {
+            let need = (NV - 1) * 8 + if FULL { 8 } else { m.1 };
+            let x = &x[..need];
+            let p = x.as_ptr();
+            // SAFETY: see above; `x` has `need` entries: the full vectors read entries
+            // `8 t..8 (t + 1)` for `t < NV - 1` (or `< NV` with FULL), below `need`, and the
+            // masked one only the `m.1` lanes after `8 (NV - 1)`.
+            unsafe {
+                let mut v = [_mm512_loadu_pd(p); NV];
+                for (t, vt) in v.iter_mut().enumerate() {
+                    *vt = if FULL || t + 1 < NV {
+                        _mm512_loadu_pd(p.add(8 * t))
+                    } else {
+                        _mm512_maskz_loadu_pd(m.0, p.add(8 * t))
+                    };
+                }
+                v
+            }
+        }
+        #[inline(always)]
+        fn vstore_block<const NV: usize, const FULL: bool>(
+            _: Avx512,
+            x: &mut [Self],
+            m: Self::M,
+            v: &[Self::V; NV],
+        ) {
+            let need = (NV - 1) * 8 + if FULL { 8 } else { m.1 };
+            let x = &mut x[..need];
+            let p = x.as_mut_ptr();
+            // SAFETY: as for `vload_block`: every lane written is below `need`.
+            unsafe {
+                for (t, vt) in v.iter().enumerate() {
+                    if FULL || t + 1 < NV {
+                        _mm512_storeu_pd(p.add(8 * t), *vt);
+                    } else {
+                        _mm512_mask_storeu_pd(p.add(8 * t), m.0, *vt);
+                    }
+                }
+            }
+        }
+        #[inline(always)]
         fn vmask(_: Avx512, len: usize) -> (__mmask8, usize) {
             let len = len.min(8);
             (((1u32 << len) - 1) as __mmask8, len)
@@ -726,6 +906,51 @@ mod x86 {
         type V = __m512;
         const WIDTH: usize = 16;
         type M = (__mmask16, usize);
+        #[inline(always)]
+        fn vload_block<const NV: usize, const FULL: bool>(
+            _: Avx512,
+            x: &[Self],
+            m: Self::M,
+        ) -> [Self::V; NV] {
+            let need = (NV - 1) * 16 + if FULL { 16 } else { m.1 };
+            let x = &x[..need];
+            let p = x.as_ptr();
+            // SAFETY: see above; `x` has `need` entries: the full vectors read entries
+            // `16 t..16 (t + 1)` for `t < NV - 1` (or `< NV` with FULL), below `need`, and the
+            // masked one only the `m.1` lanes after `16 (NV - 1)`.
+            unsafe {
+                let mut v = [_mm512_loadu_ps(p); NV];
+                for (t, vt) in v.iter_mut().enumerate() {
+                    *vt = if FULL || t + 1 < NV {
+                        _mm512_loadu_ps(p.add(16 * t))
+                    } else {
+                        _mm512_maskz_loadu_ps(m.0, p.add(16 * t))
+                    };
+                }
+                v
+            }
+        }
+        #[inline(always)]
+        fn vstore_block<const NV: usize, const FULL: bool>(
+            _: Avx512,
+            x: &mut [Self],
+            m: Self::M,
+            v: &[Self::V; NV],
+        ) {
+            let need = (NV - 1) * 16 + if FULL { 16 } else { m.1 };
+            let x = &mut x[..need];
+            let p = x.as_mut_ptr();
+            // SAFETY: as for `vload_block`: every lane written is below `need`.
+            unsafe {
+                for (t, vt) in v.iter().enumerate() {
+                    if FULL || t + 1 < NV {
+                        _mm512_storeu_ps(p.add(16 * t), *vt);
+                    } else {
+                        _mm512_mask_storeu_ps(p.add(16 * t), m.0, *vt);
+                    }
+                }
+            }
+        }
         #[inline(always)]
         fn vmask(_: Avx512, len: usize) -> (__mmask16, usize) {
             let len = len.min(16);

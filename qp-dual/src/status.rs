@@ -455,7 +455,7 @@ impl core::error::Error for SolveError {
 ///
 /// One rule, absolute plus relative as in OSQP and clarabel, decides every test:
 /// - a row side is violated when it is off by more than
-///   `eps_abs + eps_rel (|side| + |row| |x|) + 1e3 eps |row| |q|_inf / (max|P_ii| + rho)`
+///   `eps_abs + eps_rel (|side| + |row| |x|) + min(1e3 eps, eps_rel) |row| |q|_inf / (max|P_ii| + rho)`
 ///   (2-norms; `rho` is the proximal weight, 0 unless `P` is semidefinite; the last term is
 ///   the rounding of iterates computed from the objective's natural length). The loop adds
 ///   only violated sides, and the final check holds every row, and every active row's side

@@ -1,13 +1,14 @@
 //! Property tests: random strictly convex problems (condition numbers to 1e6, 1 to 40
 //! variables, equalities, two-sided rows and bounds) built around a feasible point must solve
-//! to a KKT point no worse than that point.
+//! to a KKT point no worse than that point, on every SIMD dispatch level (each forced through
+//! `Settings::simd`; a level the CPU lacks falls back to the best one below it).
 #![cfg(feature = "alloc")]
 
 mod common;
 
 use common::{check_kkt, objective, random_problem, Rng, Shape};
 use proptest::prelude::*;
-use qp_dual::DynSolver;
+use qp_dual::{DynSolver, SimdLevel};
 
 fn shape() -> impl Strategy<Value = (u64, Shape)> {
     (
@@ -33,24 +34,33 @@ fn shape() -> impl Strategy<Value = (u64, Shape)> {
         })
 }
 
+fn level() -> impl Strategy<Value = SimdLevel> {
+    prop_oneof![
+        Just(SimdLevel::Portable),
+        Just(SimdLevel::Avx2),
+        Just(SimdLevel::Avx512)
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400)))]
 
     #[test]
-    fn random_feasible_problems_satisfy_kkt((seed, s) in shape()) {
+    fn random_feasible_problems_satisfy_kkt((seed, s) in shape(), simd in level()) {
         let mut rng = Rng(seed);
         let (owned, x0) = random_problem(&mut rng, s);
         let prob = owned.as_problem();
         let mut solver = DynSolver::new(s.n, s.me, s.mi);
+        solver.settings.simd = simd;
         let sol = solver.solve(&prob);
         let sol = match sol {
             Ok(sol) => sol,
-            Err(e) => return Err(TestCaseError::fail(format!("{s:?}: {e}"))),
+            Err(e) => return Err(TestCaseError::fail(format!("{s:?} {simd:?}: {e}"))),
         };
         // Stationarity is relative to the data; cond 1e6 costs about 6 digits.
         let tol = 1e-7;
         if let Err(msg) = check_kkt(&prob, &sol, tol) {
-            return Err(TestCaseError::fail(format!("{s:?}: {msg}")));
+            return Err(TestCaseError::fail(format!("{s:?} {simd:?}: {msg}")));
         }
         let f_opt = objective(&prob, sol.x);
         let f0 = objective(&prob, &x0);

@@ -41,6 +41,26 @@ pub const EPS_ABS: f64 = 1e-12;
 /// the largest sum of absolute terms), primal feasibility and complementarity (relative to
 /// |bound| + |row| |x|), and the multiplier signs.
 pub fn check_kkt(prob: &Problem, sol: &Solution, tol: f64) -> Result<(), String> {
+    let point = Point {
+        x: sol.x,
+        y_eq: sol.y_eq,
+        y_ineq: sol.y_ineq,
+        y_bounds: sol.y_bounds,
+    };
+    check_kkt_at(prob, &point, tol, EPS_ABS)
+}
+
+/// A primal-dual point in the output convention (a [`Solution`]'s vectors, or another
+/// precision's converted to f64).
+pub struct Point<'a> {
+    pub x: &'a [f64],
+    pub y_eq: &'a [f64],
+    pub y_ineq: &'a [f64],
+    pub y_bounds: &'a [f64],
+}
+
+/// [`check_kkt`] of a [`Point`], with the absolute tolerance `eps_abs` of its precision.
+pub fn check_kkt_at(prob: &Problem, sol: &Point, tol: f64, eps_abs: f64) -> Result<(), String> {
     let n = prob.n;
     let x = sol.x;
     // The size of x the data implies (|q| / |P|) joins |x|: rows through x = 0 are then
@@ -80,7 +100,7 @@ pub fn check_kkt(prob: &Problem, sol: &Solution, tol: f64) -> Result<(), String>
         return Err(format!("stationarity residual {stat:e} > {tol:e}"));
     }
     // Primal feasibility and complementarity, row by row.
-    let rel_tol = |bound: f64, rnorm: f64| EPS_ABS + tol * (bound.abs() + rnorm * xnorm);
+    let rel_tol = |bound: f64, rnorm: f64| eps_abs + tol * (bound.abs() + rnorm * xnorm);
     for i in 0..prob.me() {
         let r = row(prob.a, n, i);
         let v = dotp(r, x) - prob.b[i];
@@ -407,4 +427,118 @@ pub fn check_unbounded(prob: &Problem, d: &[f64], tol: f64) -> Result<(), String
         }
     }
     Ok(())
+}
+
+/// Planted optima: choose x*, the active rows and their multipliers, derive q and the
+/// sides; x* and the multipliers are then the unique answer when the active rows are
+/// independent and the multipliers nonzero.
+/// A problem with a known optimum (see [`plant`]).
+#[cfg(feature = "alloc")]
+pub struct Planted {
+    pub owned: Owned,
+    pub x: Vec<f64>,
+    pub y_eq: Vec<f64>,
+    pub y_ineq: Vec<f64>,
+    pub y_bounds: Vec<f64>,
+}
+
+/// `me` equalities, `mi` rows of which `active` are active (alternating sides), bounds with
+/// `bounds_active` active; all active rows independent (needs me + active + bounds_active <= n).
+#[cfg(feature = "alloc")]
+pub fn plant(
+    rng: &mut Rng,
+    n: usize,
+    me: usize,
+    mi: usize,
+    active: usize,
+    bounds_active: usize,
+    cond: f64,
+) -> Planted {
+    assert!(me + active + bounds_active <= n && active <= mi);
+    let x: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+    let p = random_spd(rng, n, cond);
+    let a: Vec<f64> = (0..me * n).map(|_| rng.normal()).collect();
+    let c: Vec<f64> = (0..mi * n).map(|_| rng.normal()).collect();
+    let dot = |r: &[f64]| r.iter().zip(&x).map(|(u, v)| u * v).sum::<f64>();
+    let b: Vec<f64> = (0..me).map(|i| dot(&a[i * n..(i + 1) * n])).collect();
+    let y_eq: Vec<f64> = (0..me).map(|_| rng.range(-3.0, 3.0)).collect();
+    let (mut l, mut u, mut y_ineq) = (
+        vec![-f64::INFINITY; mi],
+        vec![f64::INFINITY; mi],
+        vec![0.0; mi],
+    );
+    for i in 0..mi {
+        let cx = dot(&c[i * n..(i + 1) * n]);
+        let mag = rng.range(0.5, 3.0);
+        if i < active {
+            if i % 2 == 0 {
+                l[i] = cx;
+                u[i] = if rng.below(2) == 0 {
+                    f64::INFINITY
+                } else {
+                    cx + rng.range(0.1, 1.0)
+                };
+                y_ineq[i] = -mag;
+            } else {
+                u[i] = cx;
+                l[i] = if rng.below(2) == 0 {
+                    -f64::INFINITY
+                } else {
+                    cx - rng.range(0.1, 1.0)
+                };
+                y_ineq[i] = mag;
+            }
+        } else {
+            // Inactive: strictly inside.
+            l[i] = cx - rng.range(0.1, 1.0);
+            u[i] = if rng.below(2) == 0 {
+                f64::INFINITY
+            } else {
+                cx + rng.range(0.1, 1.0)
+            };
+        }
+    }
+    // Bounds: the last `bounds_active` variables at a bound, the rest strictly inside. With
+    // unit-vector rows, independence from the random rows holds with probability one.
+    let (mut lb, mut ub, mut y_bounds) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for j in 0..n {
+        lb[j] = x[j] - rng.range(0.1, 1.0);
+        ub[j] = x[j] + rng.range(0.1, 1.0);
+        if j >= n - bounds_active {
+            if j % 2 == 0 {
+                lb[j] = x[j];
+                y_bounds[j] = -rng.range(0.5, 3.0);
+            } else {
+                ub[j] = x[j];
+                y_bounds[j] = rng.range(0.5, 3.0);
+            }
+        }
+    }
+    // Stationarity: P x + q + A'y_eq + C'y_ineq + y_bounds = 0.
+    let mut q = vec![0.0; n];
+    for i in 0..n {
+        let mut g: f64 = (0..n).map(|j| p[i * n + j] * x[j]).sum();
+        g += (0..me).map(|k| a[k * n + i] * y_eq[k]).sum::<f64>();
+        g += (0..mi).map(|k| c[k * n + i] * y_ineq[k]).sum::<f64>();
+        g += y_bounds[i];
+        q[i] = -g;
+    }
+    Planted {
+        owned: Owned {
+            n,
+            p,
+            q,
+            a,
+            b,
+            c,
+            l,
+            u,
+            lb,
+            ub,
+        },
+        x,
+        y_eq,
+        y_ineq,
+        y_bounds,
+    }
 }

@@ -1,0 +1,534 @@
+//! Every kernel on every instruction set this CPU has, in both precisions, against plain
+//! scalar arithmetic in f64 (the reference) or against an identity it must satisfy
+//! (`U'U = P`, `QR = B`, rotations preserving a product). This is the test of the
+//! `unsafe` intrinsics in `simd.rs`: a wrong mask, load or lane order shows up here as a
+//! wrong number, at every length from 1 to past two vectors of the widest ISA.
+
+extern crate std;
+use super::*;
+use std::format;
+use std::string::String;
+use std::vec;
+use std::vec::Vec;
+
+/// Lengths that cover: shorter than a vector, exact multiples of 2, 4, 8 and 16 lanes, and
+/// every remainder of the widest (16 f32 lanes under AVX-512).
+const LENGTHS: &[usize] = &[
+    1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 23, 24, 26, 31, 32, 33, 38, 40,
+];
+
+struct Rng(u64);
+
+impl Rng {
+    /// Uniform in [-1, 1).
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    fn vec<T: Real>(&mut self, len: usize) -> Vec<T> {
+        (0..len).map(|_| T::from_f64(self.next())).collect()
+    }
+}
+
+fn isas() -> Vec<Kernels> {
+    Isa::available().map(|isa| Kernels { isa }).collect()
+}
+
+fn f64s<T: Real>(x: &[T]) -> Vec<f64> {
+    x.iter().map(|v| v.to_f64()).collect()
+}
+
+/// A relative tolerance of `factor` roundings of `T` over sums of `len` terms.
+fn tol<T: Real>(len: usize, factor: f64) -> f64 {
+    factor * (len as f64 + 4.0) * T::EPSILON.to_f64()
+}
+
+fn close(what: &str, got: f64, want: f64, scale: f64, tol: f64) -> Result<(), String> {
+    if (got - want).abs() <= tol * scale.max(f64::MIN_POSITIVE) || got == want {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what}: got {got:e}, want {want:e} (scale {scale:e}, tol {tol:e})"
+        ))
+    }
+}
+
+fn close_all(what: &str, got: &[f64], want: &[f64], scale: f64, tol: f64) -> Result<(), String> {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        close(&format!("{what}[{i}]"), *g, *w, scale, tol)?;
+    }
+    Ok(())
+}
+
+/// Runs `check` for every ISA and every length, panicking with the first failure named by
+/// ISA, precision and length.
+fn for_all(name: &str, precision: &str, check: fn(Kernels, usize, &mut Rng) -> Result<(), String>) {
+    for k in isas() {
+        for &n in LENGTHS {
+            let mut rng = Rng(n as u64 * 7919 + 1);
+            if let Err(e) = check(k, n, &mut rng) {
+                panic!("{name} on {:?} in {precision}, n = {n}: {e}", k.isa);
+            }
+        }
+    }
+}
+
+/// The checks are written once, generic over the precision; these two functions pick the
+/// instance (a `fn` pointer cannot be generic).
+macro_rules! both {
+    ($name:ident, $body:ident) => {
+        #[test]
+        fn $name() {
+            for_each_precision(stringify!($name), $body::<f64>, $body::<f32>);
+        }
+    };
+}
+
+type Check = fn(Kernels, usize, &mut Rng) -> Result<(), String>;
+
+fn for_each_precision(name: &str, f64_check: Check, f32_check: Check) {
+    for_all(name, "f64", f64_check);
+    for_all(name, "f32", f32_check);
+}
+
+fn vector_ops<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let x: Vec<T> = rng.vec(n);
+    let y: Vec<T> = rng.vec(n);
+    let (xf, yf) = (f64s(&x), f64s(&y));
+    let abs_dot: f64 = xf.iter().zip(&yf).map(|(a, b)| (a * b).abs()).sum();
+    let want: f64 = xf.iter().zip(&yf).map(|(a, b)| a * b).sum();
+    close(
+        "dot",
+        k.dot(&x, &y).to_f64(),
+        want,
+        abs_dot,
+        tol::<T>(n, 2.0),
+    )?;
+
+    let norm: f64 = xf.iter().map(|a| a * a).sum::<f64>().sqrt();
+    close("norm2", k.norm2(&x).to_f64(), norm, norm, tol::<T>(n, 2.0))?;
+    // Scaled far beyond the range of a plain sum of squares.
+    for scale in [1e200, 1e-200, 1e30, 1e-30] {
+        let s = T::from_f64(scale);
+        if s == T::ZERO || !s.is_finite() {
+            continue; // beyond the range of T
+        }
+        let xs: Vec<T> = x.iter().map(|&v| v * s).collect();
+        let want = scale
+            * f64s(&xs)
+                .iter()
+                .map(|a| (a / scale).powi(2))
+                .sum::<f64>()
+                .sqrt();
+        close(
+            &format!("norm2 scaled {scale:e}"),
+            k.norm2(&xs).to_f64(),
+            want,
+            want,
+            tol::<T>(n, 4.0),
+        )?;
+    }
+
+    let alpha = T::from_f64(rng.next());
+    let mut z = y.clone();
+    k.axpy(alpha, &x, &mut z);
+    for i in 0..n {
+        let want = yf[i] + alpha.to_f64() * xf[i];
+        close("axpy", z[i].to_f64(), want, 2.0, tol::<T>(1, 2.0))?;
+    }
+
+    let max = xf.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    close("max_abs", k.max_abs(&x).to_f64(), max, max, 0.0)?;
+    if !k.all_finite(&x) {
+        return Err("all_finite: false on finite data".into());
+    }
+    for bad in [T::INFINITY, T::NEG_INFINITY, T::from_f64(f64::NAN)] {
+        for pos in [0, n / 2, n - 1] {
+            let mut w = x.clone();
+            w[pos] = bad;
+            if k.all_finite(&w) {
+                return Err(format!("all_finite: true with {bad:?} at {pos}"));
+            }
+        }
+    }
+    if k.max_abs::<T>(&[]) != T::ZERO {
+        return Err("max_abs of nothing is not 0".into());
+    }
+    Ok(())
+}
+both!(dot_norm_axpy_max_finite, vector_ops);
+
+fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let rows = n / 2 + 3;
+    let m: Vec<T> = rng.vec(rows * n);
+    let x: Vec<T> = rng.vec(n);
+    let y: Vec<T> = rng.vec(rows);
+    let (mf, xf, yf) = (f64s(&m), f64s(&x), f64s(&y));
+    let t = tol::<T>(n, 2.0);
+
+    let mut out = vec![T::ZERO; rows];
+    k.row_norms(&m, n, rows, &mut out);
+    for i in 0..rows {
+        let want = mf[i * n..i * n + n]
+            .iter()
+            .map(|a| a * a)
+            .sum::<f64>()
+            .sqrt();
+        close("row_norms", out[i].to_f64(), want, want, t)?;
+    }
+
+    let mut out_abs = vec![T::ZERO; rows];
+    k.gemv(&m, n, rows, &x, &mut out);
+    let got_gemv = f64s(&out);
+    k.gemv_abs(&m, n, rows, &x, &mut out, &mut out_abs);
+    for i in 0..rows {
+        let row = &mf[i * n..i * n + n];
+        let want: f64 = row.iter().zip(&xf).map(|(a, b)| a * b).sum();
+        let want_abs: f64 = row.iter().zip(&xf).map(|(a, b)| (a * b).abs()).sum();
+        close("gemv", got_gemv[i], want, want_abs, t)?;
+        close("gemv_abs", out[i].to_f64(), want, want_abs, t)?;
+        close("gemv_abs |.|", out_abs[i].to_f64(), want_abs, want_abs, t)?;
+    }
+
+    // out += M'y, with some y_k exactly zero (skipped rows).
+    let mut yz = y.clone();
+    yz[0] = T::ZERO;
+    let yzf = f64s(&yz);
+    let start: Vec<T> = rng.vec(n);
+    let (mut out, mut out_abs) = (start.clone(), vec![T::ONE; n]);
+    k.gemv_t_abs(&m, n, &yz, &mut out, &mut out_abs);
+    for j in 0..n {
+        let terms: Vec<f64> = (0..rows).map(|i| yzf[i] * mf[i * n + j]).collect();
+        let want = start[j].to_f64() + terms.iter().sum::<f64>();
+        let want_abs = 1.0 + terms.iter().map(|v| v.abs()).sum::<f64>();
+        close("gemv_t_abs", out[j].to_f64(), want, want_abs + 1.0, t)?;
+        close("gemv_t_abs |.|", out_abs[j].to_f64(), want_abs, want_abs, t)?;
+    }
+
+    // Column-major m with stride n, `rows` columns.
+    let mut out = vec![T::ZERO; n];
+    k.combine_columns(&m, n, &y, &mut out);
+    for i in 0..n {
+        let terms: Vec<f64> = (0..rows).map(|c| yf[c] * mf[c * n + i]).collect();
+        let want: f64 = terms.iter().sum();
+        let scale: f64 = terms.iter().map(|v| v.abs()).sum();
+        close("combine_columns", out[i].to_f64(), want, scale, t)?;
+    }
+    let _ = yf;
+    Ok(())
+}
+both!(row_norms_and_matrix_vector_products, products);
+
+/// A random symmetric positive definite `n x n` (row-major) with condition about 1e2,
+/// with an exact zero block when `n > 6` (the structure the kernels skip).
+fn spd<T: Real>(n: usize, rng: &mut Rng) -> Vec<T> {
+    let m: Vec<f64> = (0..n * n).map(|_| rng.next()).collect();
+    let mut p = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            p[i * n + j] = (0..n).map(|k| m[i * n + k] * m[j * n + k]).sum::<f64>() / n as f64;
+        }
+        p[i * n + i] += 0.05;
+    }
+    if n > 6 {
+        let h = n / 2;
+        for i in 0..h {
+            for j in h..n {
+                p[i * n + j] = 0.0;
+                p[j * n + i] = 0.0;
+            }
+        }
+    }
+    p.into_iter().map(T::from_f64).collect()
+}
+
+/// `U` as a dense f64 upper triangle from the kernels' storage (reciprocal diagonal).
+fn upper<T: Real>(u: &[T], n: usize) -> Vec<f64> {
+    let mut out = vec![0.0; n * n];
+    for i in 0..n {
+        out[i * n + i] = 1.0 / u[i * n + i].to_f64();
+        for j in i + 1..n {
+            out[i * n + j] = u[i * n + j].to_f64();
+        }
+    }
+    out
+}
+
+fn cholesky_and_solves<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let p: Vec<T> = spd(n, rng);
+    let shift = T::from_f64(0.01);
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, shift, &mut u, T::from_f64(1e-12))
+        .map_err(|(i, v)| format!("cholesky failed at pivot {i} ({v:?})"))?;
+    let uf = upper(&u, n);
+    let pmax = f64s(&p).iter().fold(0.0f64, |m, v| m.max(v.abs())) + 0.01;
+    let t = tol::<T>(n, 8.0);
+    for i in 0..n {
+        for j in 0..n {
+            let want = p[i * n + j].to_f64() + if i == j { shift.to_f64() } else { 0.0 };
+            let got: f64 = (0..n).map(|l| uf[l * n + i] * uf[l * n + j]).sum();
+            close(&format!("(U'U)[{i},{j}]"), got, want, pmax, t)?;
+            // L = U' is stored in the strict lower triangle too.
+            if j < i {
+                close(
+                    &format!("L[{i},{j}]"),
+                    u[i * n + j].to_f64(),
+                    uf[j * n + i],
+                    1.0,
+                    0.0,
+                )?;
+            }
+        }
+    }
+    // A non-positive-definite matrix is refused at the right pivot.
+    let mut bad = p.clone();
+    let last = n - 1;
+    bad[last * n + last] = T::from_f64(-1.0);
+    if k.cholesky(&bad, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .is_ok()
+    {
+        return Err("cholesky accepted a matrix with a negative diagonal".into());
+    }
+    k.cholesky(&p, n, shift, &mut u, T::from_f64(1e-12))
+        .unwrap();
+
+    // forward: v <- U^-T v, so U' v_out = v_in; leading zeros skipped.
+    let start = n / 3;
+    let mut rhs: Vec<T> = rng.vec(n);
+    for v in &mut rhs[..start] {
+        *v = T::ZERO;
+    }
+    let mut v = rhs.clone();
+    k.forward_solve(&u, n, &mut v, start);
+    let vf = f64s(&v);
+    let norm_v = vf.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let unorm = uf.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for i in 0..n {
+        let got: f64 = (0..n).map(|l| uf[l * n + i] * vf[l]).sum();
+        close(
+            "U' (U^-T v)",
+            got,
+            rhs[i].to_f64(),
+            unorm * norm_v * n as f64 + 1.0,
+            t,
+        )?;
+    }
+    let mut v = rhs.clone();
+    k.backward_solve(&u, n, &mut v);
+    let vf = f64s(&v);
+    let norm_v = vf.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for i in 0..n {
+        let got: f64 = (0..n).map(|l| uf[i * n + l] * vf[l]).sum();
+        close(
+            "U (U^-1 v)",
+            got,
+            rhs[i].to_f64(),
+            unorm * norm_v * n as f64 + 1.0,
+            t,
+        )?;
+    }
+    Ok(())
+}
+both!(
+    cholesky_reconstructs_and_triangular_solves_invert,
+    cholesky_and_solves
+);
+
+fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let p: Vec<T> = spd(n, rng);
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .unwrap();
+    // More rows than variables for n <= 5 (the batched path for me > n), and one row a
+    // copy of another (dependent: refused).
+    let me = if n <= 5 { n + 2 } else { (3 * n) / 4 };
+    let mut a: Vec<T> = rng.vec(me * n);
+    if me >= 3 {
+        let (first, rest) = a.split_at_mut(n);
+        rest[n..2 * n].copy_from_slice(first);
+    }
+    let (mut r, mut scratch) = (vec![T::ZERO; n * n], vec![T::ZERO; n * n]);
+    let (mut tau, mut norms, mut tails) = (vec![T::ZERO; n], vec![T::ZERO; n], vec![T::ZERO; n]);
+    let mut accepted = vec![false; me];
+    let dependency = T::from_f64(T::DEFAULT_DEPENDENCY.max(1e3 * T::EPSILON.to_f64()));
+    let q = k.equality_qr(
+        &u,
+        n,
+        &a,
+        &mut r,
+        &mut tau,
+        &mut accepted,
+        dependency,
+        &mut scratch,
+        &mut norms,
+        &mut tails,
+    );
+    if q != accepted.iter().filter(|&&b| b).count() || q > n {
+        return Err(format!("q = {q} against {accepted:?}"));
+    }
+    if me >= 3 && accepted[2] {
+        return Err("the copy of row 0 was accepted".into());
+    }
+    if q < me.min(n) - usize::from(me >= 3) {
+        return Err(format!("only {q} of {me} rows accepted (n = {n})"));
+    }
+    let uf = upper(&u, n);
+    let t = tol::<T>(n, 64.0);
+    // Column c of R, taken back through Q, is U^-T a_row for the c-th accepted row.
+    for (c, row) in (0..me).filter(|&i| accepted[i]).enumerate() {
+        let mut col = vec![T::ZERO; n];
+        col[..=c].copy_from_slice(&r[c * n..c * n + c + 1]);
+        k.apply_reflectors_back(&r, n, &tau, q, &mut col);
+        let b = f64s(&col);
+        // U' b = a_row.
+        let scale = a[row * n..row * n + n]
+            .iter()
+            .fold(1.0f64, |m, v| m.max(v.to_f64().abs()));
+        for i in 0..n {
+            let got: f64 = (0..n).map(|l| uf[l * n + i] * b[l]).sum();
+            close(
+                &format!("U' Q R[:, {c}] against row {row}"),
+                got,
+                a[row * n + i].to_f64(),
+                scale * 10.0,
+                t,
+            )?;
+        }
+    }
+    // Q' then Q is the identity; Q' preserves the norm.
+    let x: Vec<T> = rng.vec(n);
+    let mut y = x.clone();
+    k.apply_reflectors(&r, n, &tau, q, &mut y);
+    let (nx, ny) = (k.norm2(&x).to_f64(), k.norm2(&y).to_f64());
+    close("|Q'x|", ny, nx, nx, t)?;
+    k.apply_reflectors_back(&r, n, &tau, q, &mut y);
+    close_all("Q Q' x", &f64s(&y), &f64s(&x), nx, t)?;
+    Ok(())
+}
+both!(equality_qr_factors_u_inverse_transpose_a, qr_and_reflectors);
+
+fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    // rotate_into_first keeps J d and zeroes d after `first`.
+    let first = n / 3;
+    let d0: Vec<T> = rng.vec(n);
+    let j0: Vec<T> = rng.vec(n * n);
+    let (mut d, mut j) = (d0.clone(), j0.clone());
+    k.rotate_into_first(&mut d, &mut j, first);
+    let t = tol::<T>(n, 16.0);
+    let jd = |j: &[T], d: &[T]| -> Vec<f64> {
+        (0..n)
+            .map(|i| (0..n).map(|c| j[c * n + i].to_f64() * d[c].to_f64()).sum())
+            .collect()
+    };
+    close_all("J d", &jd(&j, &d), &jd(&j0, &d0), n as f64, t)?;
+    if d[first + 1..].iter().any(|&v| v != T::ZERO) {
+        return Err("d not zero after first".into());
+    }
+    let tail_norm = k.norm2(&d0[first..]).to_f64();
+    close(
+        "|d[first]|",
+        d[first].to_f64().abs(),
+        tail_norm,
+        tail_norm,
+        t,
+    )?;
+
+    // drop_column keeps J R (without column k) and leaves R upper triangular.
+    if n < 2 {
+        return Ok(());
+    }
+    let q = n;
+    let kcol = n / 2;
+    let mut r: Vec<T> = rng.vec(n * n); // column-major, column c: r[c*n..][..=c]
+    for c in 0..q {
+        for i in c + 1..n {
+            r[c * n + i] = T::ZERO;
+        }
+        r[c * n + c] = T::from_f64(1.0 + rng.next().abs());
+    }
+    let r0 = r.clone();
+    let mut j = j0.clone();
+    k.drop_column(&mut r, n, q, kcol, &mut j, n, 0);
+    let cols_old: Vec<usize> = (0..q).filter(|&c| c != kcol).collect();
+    for (new_c, &old_c) in cols_old.iter().enumerate() {
+        for i in 0..n {
+            let want: f64 = (0..=old_c)
+                .map(|l| j0[l * n + i].to_f64() * r0[old_c * n + l].to_f64())
+                .sum();
+            let got: f64 = (0..=new_c)
+                .map(|l| j[l * n + i].to_f64() * r[new_c * n + l].to_f64())
+                .sum();
+            close(
+                &format!("(J R)[{i}, {new_c}]"),
+                got,
+                want,
+                4.0 * n as f64,
+                t,
+            )?;
+        }
+        if new_c + 1 < n && r[new_c * n + new_c + 1] != T::ZERO {
+            return Err(format!("R not upper triangular below column {new_c}"));
+        }
+    }
+    // back_substitute solves R v = b on the leading block.
+    let qb = q - 1;
+    let b: Vec<T> = rng.vec(n);
+    let mut v = b.clone();
+    k.back_substitute(&r, n, qb, &mut v);
+    for i in 0..qb {
+        let got: f64 = (i..qb).map(|c| r[c * n + i].to_f64() * v[c].to_f64()).sum();
+        let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
+        close("R (R^-1 b)", got, b[i].to_f64(), vmax * 4.0 * n as f64, t)?;
+    }
+    Ok(())
+}
+both!(
+    rotations_preserve_products_and_back_substitution_inverts,
+    rotations
+);
+
+#[test]
+fn hypot_and_reflector_are_robust() {
+    use imp::{hypot, make_reflector};
+    assert_eq!(hypot(0.0f64, 0.0), 0.0);
+    assert_eq!(hypot(3.0f64, -4.0), 5.0);
+    assert!((hypot(3e200f64, 4e200) / 5e200 - 1.0).abs() < 1e-15);
+    assert!((hypot(3e-200f64, 4e-200) / 5e-200 - 1.0).abs() < 1e-15);
+    assert!((hypot(3e30f32, 4e30) / 5e30 - 1.0).abs() < 1e-6);
+    for sign in [1.0f64, -1.0] {
+        let x0 = [sign * 3.0, 1.0, -2.0, 0.5];
+        let norm = x0.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut x = x0;
+        let tau = make_reflector(&mut x, norm);
+        // H x0 = (beta, 0, ...), with w = (1, x[1..]).
+        let w = [1.0, x[1], x[2], x[3]];
+        let wx: f64 = w.iter().zip(&x0).map(|(a, b)| a * b).sum();
+        let hx: Vec<f64> = (0..4).map(|i| x0[i] - tau * w[i] * wx).collect();
+        assert!((hx[0] - x[0]).abs() < 1e-14 && (x[0].abs() - norm).abs() < 1e-14);
+        assert!(
+            x[0] * sign < 0.0,
+            "beta's sign opposes x[0] (no cancellation)"
+        );
+        assert!(hx[1..].iter().all(|v| v.abs() < 1e-14), "{hx:?}");
+    }
+}
+
+#[test]
+fn every_isa_this_cpu_has_is_tested() {
+    let names: Vec<String> = isas().iter().map(|k| format!("{:?}", k.isa)).collect();
+    std::println!("kernels tested on: {names:?}");
+    assert!(names[0].starts_with("Portable"));
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
+    if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        assert!(names.iter().any(|n| n.starts_with("Avx2")), "{names:?}");
+    }
+    #[cfg(all(target_arch = "x86_64", feature = "std"))]
+    if std::is_x86_feature_detected!("avx512f") {
+        assert!(names.iter().any(|n| n.starts_with("Avx512")), "{names:?}");
+    }
+}
