@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Instructions per cold solve (callgrind; independent of the machine's load) of one problem
 # of a qp-json file: the difference between --repeat 1100 and --repeat 100, over 1000.
-# usage: benches/scripts/instructions.sh QP_DUAL_BIN FILE.json[:INDEX] ...
+# usage: [QP_ARGS="--precision f32"] benches/scripts/instructions.sh QP_DUAL_BIN FILE.json[:INDEX] ...
 set -eu
 bin=$1; shift
 for arg in "$@"; do
@@ -12,7 +12,7 @@ import json, sys
 d = json.load(open(sys.argv[1])); d = d[int(sys.argv[2])] if isinstance(d, list) else d
 d.pop('solution', None); json.dump(d, open(sys.argv[3], 'w'))" "$f" "$k" "$one"
   count() {
-    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" solve "$one" --repeat "$1" 2>&1 >/dev/null \
+    valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" solve "$one" --repeat "$1" ${QP_ARGS:-} 2>&1 >/dev/null \
       | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
   }
   a=$(count 100); b=$(count 1100)

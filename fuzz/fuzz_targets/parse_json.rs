@@ -5,7 +5,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use qp_dual::json;
-use qp_dual_fuzz::check::check_outcome;
+use qp_dual_fuzz::check::{check_outcome, Answer};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -36,7 +36,9 @@ fuzz_target!(|data: &[u8]| {
             let settings = solver.settings;
             let r = solver.solve(&view).map(|_| ());
             assert_eq!(json::Status::of(&r), record.status);
-            if let Err(m) = check_outcome(&view, &[], &r, &solver.solution(), &settings) {
+            if let Err(m) =
+                check_outcome(&view, &[], &r, &Answer::of(&solver.solution()), &settings)
+            {
                 qp_dual_fuzz::fail(&view, "json problem", &m);
             }
             // The writer's output reads back as the same problem.

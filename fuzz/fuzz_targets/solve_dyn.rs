@@ -18,5 +18,5 @@ fuzz_target!(|data: &[u8]| {
     // Sometimes a workspace larger than the problem (the slices are then sub-views).
     let extra = usize::from(b.bool()) * 3;
     let mut solver = DynSolver::new(n + extra, me + extra, mi + extra);
-    let _ = solve_dyn_checked(&mut solver, &prob, &case.warm);
+    let _ = solve_dyn_checked(&mut solver, &prob, &prob, &case.warm);
 });

@@ -4,13 +4,67 @@
 //! Each check returns `Err(description)` when the claim is false; the fuzz targets panic
 //! with it, so libFuzzer records the input.
 
-use qp_dual::{Constraint, Problem, Settings, Solution, SolveError, Status, INFINITY_BOUND};
+use qp_dual::{Constraint, Problem, Real, Settings, Solution, SolveError, Status, INFINITY_BOUND};
+
+/// A solve's answer in f64: an f64 solve's as it is, an f32 solve's widened (exactly), so
+/// that one set of checks serves both precisions. The checks take the problem as the solver
+/// saw it, also in f64 (for an f32 solve, its f32 data widened), and the solve's
+/// `Settings<T>`, whose scalar sets the precision-dependent allowances ([`Precision`]).
+pub struct Answer {
+    pub status: Status,
+    pub x: Vec<f64>,
+    pub y_eq: Vec<f64>,
+    pub y_ineq: Vec<f64>,
+    pub y_bounds: Vec<f64>,
+    pub active_set: Vec<Constraint>,
+    pub objective: f64,
+    pub iterations: usize,
+}
+
+impl Answer {
+    pub fn of<T: Real>(s: &Solution<'_, T>) -> Self {
+        let wide = |v: &[T]| v.iter().map(|x| x.to_f64()).collect();
+        Answer {
+            status: s.status,
+            x: wide(s.x),
+            y_eq: wide(s.y_eq),
+            y_ineq: wide(s.y_ineq),
+            y_bounds: wide(s.y_bounds),
+            active_set: s.active_set.to_vec(),
+            objective: s.objective.to_f64(),
+            iterations: s.iterations,
+        }
+    }
+}
+
+/// The allowances that depend on the solve's precision, from its epsilon.
+#[derive(Clone, Copy, Debug)]
+pub struct Precision {
+    /// The scalar's machine epsilon.
+    pub eps: f64,
+    /// Its smallest normal number.
+    pub min_positive: f64,
+}
+
+impl Precision {
+    pub fn of<T: Real>() -> Self {
+        Precision {
+            eps: T::EPSILON.to_f64(),
+            min_positive: T::MIN_POSITIVE.to_f64(),
+        }
+    }
+    /// A relative tolerance that is `f64_value` in f64 and as many roundings in coarser
+    /// precisions (never tighter than `f64_value`).
+    pub fn scaled(&self, f64_value: f64) -> f64 {
+        f64_value.max(f64_value / f64::EPSILON * self.eps)
+    }
+}
 
 /// How much looser than the solver's own final check these checks are.
 pub const SLACK: f64 = 10.0;
 
 /// The documented iteration cap.
-pub fn iteration_cap(settings: &Settings, prob: &Problem) -> usize {
+pub fn iteration_cap<T: Real>(settings: &Settings<T>, prob: &Problem) -> usize {
     settings.iteration_cap(prob.n, prob.me(), prob.mi())
 }
 
@@ -36,12 +90,14 @@ fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
 }
 
 /// The rounding allowance of the solver's primal tests (`Settings`' docs), relative to the
-/// objective's natural length.
-pub const ROUNDING: f64 = 1e3 * f64::EPSILON;
+/// objective's natural length: `min(1e3 eps, 4 eps_rel)`.
+pub fn rounding<T: Real>(settings: &Settings<T>) -> f64 {
+    (1e3 * Precision::of::<T>().eps).min(4.0 * settings.eps_rel)
+}
 
 /// `|q|_inf / max |P_ii|`, the objective's natural length: the scale of the solver's
 /// rounding allowance (`Settings`' docs).
-pub fn unconstrained_size(prob: &Problem, _settings: &Settings) -> f64 {
+pub fn unconstrained_size(prob: &Problem) -> f64 {
     let n = prob.n;
     let dmax = (0..n).fold(0.0f64, |m, i| m.max(prob.p[i * n + i].abs()));
     let qmax = prob.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -54,13 +110,19 @@ pub fn unconstrained_size(prob: &Problem, _settings: &Settings) -> f64 {
 
 /// Whether the data is valid input, by the rules of `Problem::validate` (lengths assumed
 /// right): `Some(reason)` when it is not.
-pub fn invalid_reason(prob: &Problem, warm: &[Constraint]) -> Option<String> {
+pub fn invalid_reason<T: Real>(prob: &Problem, warm: &[Constraint]) -> Option<String> {
     let n = prob.n;
     if let Some(i) = prob.p.iter().position(|v| !v.is_finite()) {
         return Some(format!("P[{i}] not finite"));
     }
     let largest = prob.p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let tol = qp_dual::SYMMETRY_TOLERANCE * largest;
+    // One rule (`SYMMETRY_TOLERANCE`'s docs): for f32 data, 1e3 eps if larger.
+    let relative = if Precision::of::<T>().eps > f64::EPSILON {
+        qp_dual::SYMMETRY_TOLERANCE.max(1e3 * Precision::of::<T>().eps)
+    } else {
+        qp_dual::SYMMETRY_TOLERANCE
+    };
+    let tol = relative * largest;
     for i in 0..n {
         for j in 0..i {
             if (prob.p[i * n + j] - prob.p[j * n + i]).abs() > tol {
@@ -119,9 +181,14 @@ fn side_of(prob: &Problem, x: &[f64], c: Constraint) -> (f64, f64, f64) {
 /// `eps_abs + eps_rel (|side| + |row| |x|)` plus the rounding allowance; and what `Solution` documents: multipliers of the right sign, nonzero only on
 /// the listed active rows, the listed rows at their sides, at most `n` of them, no
 /// duplicates; a finite `x` and the objective `1/2 x'Px + q'x`.
-pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
+pub fn check_optimal<T: Real>(
+    prob: &Problem,
+    sol: &Answer,
+    settings: &Settings<T>,
+) -> Result<(), String> {
     let n = prob.n;
-    let x = sol.x;
+    let precision = Precision::of::<T>();
+    let x = &sol.x[..];
     if x.len() != n
         || sol.y_eq.len() != prob.me()
         || sol.y_ineq.len() != prob.mi()
@@ -133,9 +200,9 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
         return Err(format!("{NOT_FINITE}x[{i}] = {} is not finite", x[i]));
     }
     for (name, y) in [
-        ("y_eq", sol.y_eq),
-        ("y_ineq", sol.y_ineq),
-        ("y_bounds", sol.y_bounds),
+        ("y_eq", &sol.y_eq[..]),
+        ("y_ineq", &sol.y_ineq[..]),
+        ("y_bounds", &sol.y_bounds[..]),
     ] {
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(format!("{NOT_FINITE}{name}[{i}] = {} is not finite", y[i]));
@@ -170,8 +237,8 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             }
         }
     };
-    add(prob.a, sol.y_eq);
-    add(prob.c, sol.y_ineq);
+    add(prob.a, &sol.y_eq);
+    add(prob.c, &sol.y_ineq);
     for i in 0..n {
         res[i] += sol.y_bounds[i];
         abs[i] += sol.y_bounds[i].abs();
@@ -194,7 +261,7 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     let same = if !objective_abs.is_finite() && sol.objective.is_finite() {
         true
     } else if objective.is_finite() {
-        (sol.objective - objective).abs() <= 1e-9 * objective_abs + 1e-300
+        (sol.objective - objective).abs() <= precision.scaled(1e-9) * objective_abs + 1e-300
     } else {
         sol.objective == objective || (sol.objective.is_nan() && objective.is_nan())
     };
@@ -208,12 +275,9 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     // Primal feasibility, side by side, with the solver's rounding allowance: `1e3 eps`
     // times the row's norm times the objective's natural length |q| / |P|.
     let xn = norm(x);
-    let allowance = ROUNDING * unconstrained_size(prob, settings);
+    let allowance = rounding(settings) * unconstrained_size(prob);
     let tolerance = |side: f64, rn: f64| {
-        SLACK
-            * (settings.eps_abs
-                + settings.eps_rel * (side.abs() + rn * xn)
-                + rn * allowance)
+        SLACK * (settings.eps_abs + settings.eps_rel * (side.abs() + rn * xn) + rn * allowance)
     };
     let violated = |viol: f64, side: f64, rn: f64| viol > tolerance(side, rn);
     for i in 0..prob.me() {
@@ -257,7 +321,7 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
     let xn_data = xn + if pmax > 0.0 { qmax / pmax } else { 0.0 };
     // With entries below 1e-290 the products with x underflow and "at its side" has no
     // relative meaning: the active rows are then not held to their sides.
-    let precise = magnitude_span(prob).is_finite();
+    let precise = magnitude_span(prob, precision.min_positive).is_finite();
     let mut listed_eq = vec![false; prob.me()];
     let mut listed_ineq = vec![false; prob.mi()];
     let mut listed_bound = vec![false; n];
@@ -297,10 +361,8 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
             v == s
         } else {
             (v - s).abs()
-                <= 1e3
-                    * SLACK
-                    * (settings.eps_abs + settings.eps_rel * (s.abs() + rn * xn_data))
-                + tolerance(s, rn)
+                <= 1e3 * SLACK * (settings.eps_abs + settings.eps_rel * (s.abs() + rn * xn_data))
+                    + tolerance(s, rn)
         };
         if !at_side {
             return Err(format!(
@@ -318,10 +380,10 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
         }
         Ok(())
     };
-    unlisted(&listed_ineq, sol.y_ineq, "y_ineq")?;
-    unlisted(&listed_bound, sol.y_bounds, "y_bounds")?;
+    unlisted(&listed_ineq, &sol.y_ineq, "y_ineq")?;
+    unlisted(&listed_bound, &sol.y_bounds, "y_bounds")?;
     // A skipped (dependent) equality is not listed and carries no multiplier.
-    unlisted(&listed_eq, sol.y_eq, "y_eq")?;
+    unlisted(&listed_eq, &sol.y_eq, "y_eq")?;
     Ok(())
 }
 
@@ -330,12 +392,17 @@ pub fn check_optimal(prob: &Problem, sol: &Solution, settings: &Settings) -> Res
 /// and `b'y_eq + sum(u y : y > 0) + sum(l y : y < 0) + (bounds)` below
 /// `-sum |y_i| (eps_abs + eps_rel |side_i|)` (`SLACK` times looser), no weight on an absent
 /// side.
-pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
+pub fn check_certificate<T: Real>(
+    prob: &Problem,
+    sol: &Answer,
+    settings: &Settings<T>,
+) -> Result<(), String> {
     let n = prob.n;
+    let precision = Precision::of::<T>();
     for (name, y) in [
-        ("y_eq", sol.y_eq),
-        ("y_ineq", sol.y_ineq),
-        ("y_bounds", sol.y_bounds),
+        ("y_eq", &sol.y_eq[..]),
+        ("y_ineq", &sol.y_ineq[..]),
+        ("y_bounds", &sol.y_bounds[..]),
     ] {
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(format!(
@@ -354,15 +421,15 @@ pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) ->
             }
         }
     };
-    add(prob.a, sol.y_eq);
-    add(prob.c, sol.y_ineq);
+    add(prob.a, &sol.y_eq);
+    add(prob.c, &sol.y_ineq);
     for i in 0..n {
         res[i] += sol.y_bounds[i];
         abs[i] += sol.y_bounds[i].abs();
     }
     let scale = abs.iter().fold(0.0f64, |m, v| m.max(*v));
     let resid = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if !(resid <= 1e-6 * scale) {
+    if !(resid <= precision.scaled(1e-6) * scale) {
         return Err(format!(
             "{OVERFLOW_CERTIFICATE}certificate: A'y + C'y + y_b = {resid:e} (terms {scale:e})"
         ));
@@ -370,10 +437,10 @@ pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) ->
     let largest = sol
         .y_eq
         .iter()
-        .chain(sol.y_ineq)
-        .chain(sol.y_bounds)
+        .chain(&sol.y_ineq)
+        .chain(&sol.y_bounds)
         .fold(0.0f64, |m, v| m.max(v.abs()));
-    if (largest - 1.0).abs() > 1e-12 {
+    if (largest - 1.0).abs() > precision.scaled(1e-12) {
         return Err(format!("certificate: largest |y| is {largest:e}, not 1"));
     }
     let mut support = 0.0;
@@ -420,7 +487,10 @@ pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) ->
             side("bound", j, y, prob.lb[j], prob.ub[j])?;
         }
     }
-    if !(support < 0.0) || -support < 1e-12 * support_abs || -support <= allowance / SLACK {
+    if !(support < 0.0)
+        || -support < precision.scaled(1e-12) * support_abs
+        || -support <= allowance / SLACK
+    {
         return Err(format!(
             "{ROUNDING_CERTIFICATE}certificate: support value {support:e} is not negative \
              beyond the tolerance {allowance:e} (terms {support_abs:e})"
@@ -433,12 +503,17 @@ pub fn check_certificate(prob: &Problem, sol: &Solution, settings: &Settings) ->
 /// entry of 1, `P d = 0` (to `SLACK eps_rel max |P_ii|`), `q'd < 0`, `A d = 0` and `d` in
 /// the recession cone of every finite side and bound (to `SLACK eps_rel` of the row's
 /// 2-norm); the objective `-inf`.
-pub fn check_unbounded(prob: &Problem, sol: &Solution, settings: &Settings) -> Result<(), String> {
+pub fn check_unbounded<T: Real>(
+    prob: &Problem,
+    sol: &Answer,
+    settings: &Settings<T>,
+) -> Result<(), String> {
     let n = prob.n;
-    let d = sol.x;
+    let precision = Precision::of::<T>();
+    let d = &sol.x[..];
     let tol = SLACK * settings.eps_rel;
     let dmax = d.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if !((dmax - 1.0).abs() <= 1e-12) {
+    if !((dmax - 1.0).abs() <= precision.scaled(1e-12)) {
         return Err(format!("unbounded: largest |d| is {dmax:e}, not 1"));
     }
     if sol.objective != f64::NEG_INFINITY {
@@ -448,7 +523,9 @@ pub fn check_unbounded(prob: &Problem, sol: &Solution, settings: &Settings) -> R
     for i in 0..n {
         let pd = dot(row(prob.p, n, i), d);
         if !(pd.abs() <= tol * pmax) {
-            return Err(format!("unbounded: (P d)[{i}] = {pd:e}, max |P_ii| {pmax:e}"));
+            return Err(format!(
+                "unbounded: (P d)[{i}] = {pd:e}, max |P_ii| {pmax:e}"
+            ));
         }
     }
     let qd = dot(prob.q, d);
@@ -468,13 +545,17 @@ pub fn check_unbounded(prob: &Problem, sol: &Solution, settings: &Settings) -> R
         if (has_lower(prob.l[i]) && !(cd >= -tol * norm(r)))
             || (has_upper(prob.u[i]) && !(cd <= tol * norm(r)))
         {
-            return Err(format!("unbounded: (C d)[{i}] = {cd:e} leaves a finite side"));
+            return Err(format!(
+                "unbounded: (C d)[{i}] = {cd:e} leaves a finite side"
+            ));
         }
     }
     for j in 0..prob.lb.len() {
-        if (has_lower(prob.lb[j]) && !(d[j] >= -tol)) || (has_upper(prob.ub[j]) && !(d[j] <= tol))
-        {
-            return Err(format!("unbounded: d[{j}] = {:e} leaves a finite bound", d[j]));
+        if (has_lower(prob.lb[j]) && !(d[j] >= -tol)) || (has_upper(prob.ub[j]) && !(d[j] <= tol)) {
+            return Err(format!(
+                "unbounded: d[{j}] = {:e} leaves a finite bound",
+                d[j]
+            ));
         }
     }
     Ok(())
@@ -489,8 +570,9 @@ pub const ROUNDING_CERTIFICATE: &str = "D2: ";
 pub const OVERFLOW_CERTIFICATE: &str = "D3: ";
 
 /// Ratio of the largest to the smallest nonzero magnitude in `P`, `q`, `A` and `C`
-/// (infinite when an entry is below 1e-290).
-pub fn magnitude_span(prob: &Problem) -> f64 {
+/// (infinite when an entry is below 1e-290 in f64, within the same factor of the smallest
+/// normal number `min_positive` of another precision).
+pub fn magnitude_span(prob: &Problem, min_positive: f64) -> f64 {
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for &v in prob.p.iter().chain(prob.q).chain(prob.a).chain(prob.c) {
         let a = v.abs();
@@ -501,7 +583,7 @@ pub fn magnitude_span(prob: &Problem) -> f64 {
     }
     if hi == 0.0 {
         1.0
-    } else if lo < 1e-290 {
+    } else if lo < 1e-290 / f64::MIN_POSITIVE * min_positive {
         // Near or below the subnormal range no relative precision is left.
         f64::INFINITY
     } else {
@@ -524,14 +606,14 @@ pub fn kind(r: &Result<(), SolveError>) -> &'static str {
 
 /// Everything a solve's outcome must satisfy, whatever it is. `solution` is the solver's
 /// `solution()` after the solve.
-pub fn check_outcome(
+pub fn check_outcome<T: Real>(
     prob: &Problem,
     warm: &[Constraint],
     result: &Result<(), SolveError>,
-    solution: &Solution,
-    settings: &Settings,
+    solution: &Answer,
+    settings: &Settings<T>,
 ) -> Result<(), String> {
-    let invalid = invalid_reason(prob, warm);
+    let invalid = invalid_reason::<T>(prob, warm);
     match (result, &invalid) {
         (Err(SolveError::InvalidInput(_)), Some(_)) => return Ok(()),
         (Err(SolveError::InvalidInput(e)), None) => {
@@ -592,6 +674,7 @@ pub fn check_agree(
     x1: &[f64],
     r2: &Result<(), SolveError>,
     x2: &[f64],
+    precision: Precision,
 ) -> Result<(), String> {
     if kind(r1) != kind(r2) {
         return Err(format!("front-ends disagree: {r1:?} vs {r2:?}"));
@@ -599,7 +682,7 @@ pub fn check_agree(
     if r1.is_ok() {
         let xmax = x1.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (i, (a, b)) in x1.iter().zip(x2).enumerate() {
-            if !((a - b).abs() <= 1e-9 * xmax) {
+            if !((a - b).abs() <= precision.scaled(1e-9) * xmax) {
                 return Err(format!("front-ends disagree on x[{i}]: {a:e} vs {b:e}"));
             }
         }

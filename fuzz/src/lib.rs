@@ -8,11 +8,11 @@
 pub mod check;
 pub mod gen;
 
-use check::{check_agree, check_outcome, kind};
+use check::{check_agree, check_outcome, kind, Answer, Precision};
 use gen::{Bytes, Case};
 use qp_dual::{
-    DynSolver, FixedProblem, FixedSolver, InitialActiveSet, Problem, Settings, SolveError,
-    WarmStart,
+    DenseProblem, DynSolver, FixedProblem, FixedSolver, InitialActiveSet, Problem, Real, Settings,
+    SolveError, WarmStart,
 };
 
 /// Inputs that hit a defect already reported and not yet fixed (README.md, "Defects
@@ -45,31 +45,34 @@ pub fn fail(prob: &Problem, what: &str, message: &str) {
     panic!("{what}: {message}\nproblem: {json}");
 }
 
-/// Solves `case` with a `DynSolver` (cold, then warm from the case's list and from the
-/// previous active set with the factorization reused) and checks each outcome; returns the
-/// cold outcome and x.
-pub fn solve_dyn_checked(
-    solver: &mut DynSolver,
-    prob: &Problem,
+/// Solves `prob` with a `DynSolver` (cold, then warm from `warm` and from the previous
+/// active set with the factorization reused) and checks each outcome against `checked`, the
+/// same data in f64 (for an f32 solve, its data widened; for f64, `prob` itself); returns
+/// the cold outcome and x (in f64).
+pub fn solve_dyn_checked<T: Real>(
+    solver: &mut DynSolver<T>,
+    prob: &Problem<T>,
+    checked: &Problem,
     warm: &[qp_dual::Constraint],
 ) -> (Result<(), SolveError>, Vec<f64>) {
     let settings = solver.settings;
-    if known_defect(prob).is_some() {
+    if known_defect(checked).is_some() {
         return (Err(SolveError::MaxIterations { iterations: 0 }), Vec::new());
     }
     let cold = solver.solve(prob).map(|_| ());
-    if let Err(m) = check_outcome(prob, &[], &cold, &solver.solution(), &settings) {
-        fail(prob, "DynSolver cold", &m);
+    let answer = Answer::of(&solver.solution());
+    if let Err(m) = check_outcome(checked, &[], &cold, &answer, &settings) {
+        fail(checked, "DynSolver cold", &m);
     }
-    let x_cold = solver.solution().x.to_vec();
     if !warm.is_empty() {
         let ws = WarmStart {
             reuse_factorization: false,
             active_set: InitialActiveSet::Given(warm),
         };
         let r = solver.solve_warm(prob, &ws).map(|_| ());
-        if let Err(m) = check_outcome(prob, warm, &r, &solver.solution(), &settings) {
-            fail(prob, &format!("DynSolver warm from {warm:?}"), &m);
+        let a = Answer::of(&solver.solution());
+        if let Err(m) = check_outcome(checked, warm, &r, &a, &settings) {
+            fail(checked, &format!("DynSolver warm from {warm:?}"), &m);
         }
     }
     // Re-solve warm from the last active set, reusing the factorization when there is one.
@@ -79,60 +82,65 @@ pub fn solve_dyn_checked(
             active_set: InitialActiveSet::Previous,
         };
         let r = solver.solve_warm(prob, &ws).map(|_| ());
-        if let Err(m) = check_outcome(prob, &[], &r, &solver.solution(), &settings) {
-            fail(prob, "DynSolver warm (previous, factorization reused)", &m);
+        let a = Answer::of(&solver.solution());
+        if let Err(m) = check_outcome(checked, &[], &r, &a, &settings) {
+            fail(
+                checked,
+                "DynSolver warm (previous, factorization reused)",
+                &m,
+            );
         }
     }
-    (cold, x_cold)
+    (cold, answer.x)
 }
 
-/// The solve_fixed target's body for one shape.
-pub fn fixed_case<const N: usize, const ME: usize, const MI: usize>(b: &mut Bytes) {
+/// The data of `problem` rounded to `T`, and that rounded data widened back to f64 (what the
+/// checks compare against).
+fn rounded<T: Real>(problem: &DenseProblem) -> (DenseProblem<T>, DenseProblem) {
+    let single: DenseProblem<T> = problem.cast();
+    let widened = single.cast();
+    (single, widened)
+}
+
+/// The solve_fixed (`T = f64`) and solve_fixed_f32 targets' body for one shape: the case's
+/// data rounded to `T`, solved cold and warm by `FixedSolver` and by `DynSolver`, each
+/// outcome checked, the two front-ends compared.
+pub fn fixed_case<const N: usize, const ME: usize, const MI: usize, T: Real>(b: &mut Bytes) {
     let Case { problem, warm } = gen::problem(b, N, ME, MI, true);
-    let mut qp = FixedProblem::<N, ME, MI>::default();
-    for i in 0..N {
-        qp.p[i].copy_from_slice(&problem.p[i * N..(i + 1) * N]);
-    }
-    qp.q.copy_from_slice(&problem.q);
-    for i in 0..ME {
-        qp.a[i].copy_from_slice(&problem.a[i * N..(i + 1) * N]);
-    }
-    qp.b.copy_from_slice(&problem.b);
-    for i in 0..MI {
-        qp.c[i].copy_from_slice(&problem.c[i * N..(i + 1) * N]);
-    }
-    qp.l.copy_from_slice(&problem.l);
-    qp.u.copy_from_slice(&problem.u);
-    qp.lb.copy_from_slice(&problem.lb);
-    qp.ub.copy_from_slice(&problem.ub);
-    let view = qp.as_problem();
-    if known_defect(&view).is_some() {
+    let (data, widened) = rounded::<T>(&problem);
+    let checked = widened.as_problem();
+    if known_defect(&checked).is_some() {
         return;
     }
+    // Data that cannot be put in the arrays (it never happens: the generator makes the
+    // lengths) would be a generator bug.
+    let qp = FixedProblem::<N, ME, MI, T>::from_problem(&data.as_problem())
+        .expect("the generator makes arrays of the shape's lengths");
 
-    let mut fixed = FixedSolver::<N, ME, MI>::new();
-    let settings: Settings = fixed.settings;
+    let mut fixed = FixedSolver::<N, ME, MI, T>::new();
+    let settings: Settings<T> = fixed.settings;
     let r_fixed = fixed.solve(&qp).map(|_| ());
-    if let Err(m) = check_outcome(&view, &[], &r_fixed, &fixed.solution(), &settings) {
-        fail(&view, "FixedSolver cold", &m);
+    let answer = Answer::of(&fixed.solution());
+    if let Err(m) = check_outcome(&checked, &[], &r_fixed, &answer, &settings) {
+        fail(&checked, "FixedSolver cold", &m);
     }
-    let x_fixed = fixed.solution().x.to_vec();
     if !warm.is_empty() {
         let ws = WarmStart {
             reuse_factorization: true,
             active_set: InitialActiveSet::Given(&warm),
         };
         let r = fixed.solve_warm(&qp, &ws).map(|_| ());
-        if let Err(m) = check_outcome(&view, &warm, &r, &fixed.solution(), &settings) {
-            fail(&view, &format!("FixedSolver warm from {warm:?}"), &m);
+        let a = Answer::of(&fixed.solution());
+        if let Err(m) = check_outcome(&checked, &warm, &r, &a, &settings) {
+            fail(&checked, &format!("FixedSolver warm from {warm:?}"), &m);
         }
     }
 
     // The same data through the runtime-sized front-end (a workspace with room to spare).
-    let mut dynamic = DynSolver::new(N + 1, ME + 1, MI + 1);
-    let (r_dyn, x_dyn) = solve_dyn_checked(&mut dynamic, &view, &[]);
-    if let Err(m) = check_agree(&r_fixed, &x_fixed, &r_dyn, &x_dyn) {
-        fail(&view, "FixedSolver vs DynSolver", &m);
+    let mut dynamic = DynSolver::<T>::with_capacity(N + 1, ME + 1, MI + 1);
+    let (r_dyn, x_dyn) = solve_dyn_checked(&mut dynamic, &data.as_problem(), &checked, &[]);
+    if let Err(m) = check_agree(&r_fixed, &answer.x, &r_dyn, &x_dyn, Precision::of::<T>()) {
+        fail(&checked, "FixedSolver vs DynSolver", &m);
     }
     let _ = kind(&r_fixed);
 }

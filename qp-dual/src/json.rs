@@ -63,6 +63,7 @@ use serde_json::{Map, Value};
 
 use crate::owned::DenseProblem;
 use crate::problem::{Problem, INFINITY_BOUND};
+use crate::scalar::Real;
 pub use crate::status::Status;
 use crate::status::{Constraint, Field, InputError, InputErrorKind, Solution, SolveError};
 
@@ -571,18 +572,21 @@ impl SolutionRecord {
     /// let record = json::SolutionRecord::from_solve(Some("one"), &qp.as_problem(), error, &solver.solution());
     /// assert_eq!(record.to_json()["x"][0], 1.0);
     /// ```
-    pub fn from_solve(
+    ///
+    /// An `f32` solve's record holds its numbers widened to `f64`.
+    pub fn from_solve<T: Real>(
         name: Option<&str>,
-        problem: &Problem,
+        problem: &Problem<T>,
         error: Option<SolveError>,
-        solution: &Solution,
+        solution: &Solution<T>,
     ) -> Self {
+        let wide = |v: &[T]| -> Vec<f64> { v.iter().map(|x| x.to_f64()).collect() };
         let mut record = SolutionRecord::invalid_input(name, String::new());
         record.status = error.as_ref().map_or(Status::Optimal, SolveError::status);
         let multipliers = |r: &mut SolutionRecord| {
-            r.y_eq = Some(solution.y_eq.to_vec());
-            r.y_ineq = Some(solution.y_ineq.to_vec());
-            r.y_bounds = Some(solution.y_bounds.to_vec());
+            r.y_eq = Some(wide(solution.y_eq));
+            r.y_ineq = Some(wide(solution.y_ineq));
+            r.y_bounds = Some(wide(solution.y_bounds));
         };
         let actives = |r: &mut SolutionRecord| {
             let (ineq, bounds) = active_indices(solution.active_set);
@@ -591,8 +595,8 @@ impl SolutionRecord {
         };
         match error {
             None => {
-                record.x = Some(solution.x.to_vec());
-                record.objective = Some(solution.objective);
+                record.x = Some(wide(solution.x));
+                record.objective = Some(solution.objective.to_f64());
                 multipliers(&mut record);
                 actives(&mut record);
                 record.iterations = Some(solution.iterations);
@@ -617,7 +621,7 @@ impl SolutionRecord {
                 );
             }
             Some(e @ SolveError::Unbounded) => {
-                record.x = Some(solution.x.to_vec());
+                record.x = Some(wide(solution.x));
                 record.iterations = Some(solution.iterations);
                 record.message = format!(
                     "{e}; x holds the certificate, a direction d (largest entry 1) with P d = \
@@ -625,7 +629,7 @@ impl SolutionRecord {
                 );
             }
             Some(e @ (SolveError::MaxIterations { .. } | SolveError::MaxProximalSteps { .. })) => {
-                record.x = Some(solution.x.to_vec());
+                record.x = Some(wide(solution.x));
                 record.iterations = Some(solution.iterations);
                 record.message = format!("{e}; x is the last iterate, not an optimum");
             }
@@ -633,8 +637,8 @@ impl SolutionRecord {
                 record.message = describe(&e, problem);
             }
             Some(e @ SolveError::Inaccurate { .. }) => {
-                record.x = Some(solution.x.to_vec());
-                record.objective = Some(solution.objective);
+                record.x = Some(wide(solution.x));
+                record.objective = Some(solution.objective.to_f64());
                 multipliers(&mut record);
                 actives(&mut record);
                 record.iterations = Some(solution.iterations);
@@ -766,7 +770,7 @@ pub fn problem_with_solution_to_json(
 
 /// An [`InputError`] in the reader's words: matrix entries as `P[i][j]`, with the values
 /// at fault where there are some.
-pub fn describe(e: &InputError, problem: &Problem) -> String {
+pub fn describe<T: Real>(e: &InputError, problem: &Problem<T>) -> String {
     let name = e.field.name();
     let n = problem.n;
     let (i, j) = e.matrix_entry(n);
@@ -776,7 +780,7 @@ pub fn describe(e: &InputError, problem: &Problem) -> String {
             format!("{name}[{i}][{j}] is NaN or infinite; a finite number is needed")
         }
         InputErrorKind::NotSymmetric => {
-            let (lower, upper) = (problem.p[i * n + j], problem.p[j * n + i]);
+            let (lower, upper) = (problem.p[i * n + j].to_f64(), problem.p[j * n + i].to_f64());
             format!(
                 "P is not symmetric: P[{i}][{j}] = {lower} but P[{j}][{i}] = {upper} (mirror \
                  entries must agree to {:e} of max |P_ij|)",
@@ -785,8 +789,8 @@ pub fn describe(e: &InputError, problem: &Problem) -> String {
         }
         InputErrorKind::LowerAboveUpper => {
             let (lo, hi, hi_name) = match e.field {
-                Field::Lb => (problem.lb[k], problem.ub[k], "ub"),
-                _ => (problem.l[k], problem.u[k], "u"),
+                Field::Lb => (problem.lb[k].to_f64(), problem.ub[k].to_f64(), "ub"),
+                _ => (problem.l[k].to_f64(), problem.u[k].to_f64(), "u"),
             };
             format!(
                 "{name}[{k}] = {lo} > {hi_name}[{k}] = {hi}: the lower side is above the upper \

@@ -629,3 +629,34 @@ fn equalities_need_both_a_and_b() {
         assert!(err.message.contains(key), "{}", err.message);
     }
 }
+
+#[test]
+fn precision_f32_solves_in_single_precision() {
+    let path = example("hs35.json");
+    let single = run(&["solve", &path, "--precision", "f32"], None);
+    assert_eq!(single.code, 0, "{}", single.stderr);
+    let sol = single.json();
+    assert_eq!(sol["status"], "optimal");
+    let x = floats(&sol["x"]);
+    for (xi, want) in x.iter().zip([4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0]) {
+        // Right to f32's precision, and visibly not an f64 answer.
+        assert!(close(*xi, want, 1e-5), "x = {x:?}");
+        assert_eq!(*xi, *xi as f32 as f64, "{xi} is not an f32 value");
+    }
+    assert_eq!(indices(&sol["active_ineq"]), vec![0]);
+    // The same keys as an f64 solve.
+    let double = run(&["solve", &path, "--precision=f64"], None).json();
+    let keys = |v: &Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&sol), keys(&double));
+    // Data beyond f32's range is invalid input that says so, not an infinity.
+    let r = run(
+        &["solve", "-", "--precision", "f32"],
+        Some(r#"{"n": 1, "P": [[1e39]], "q": [1]}"#),
+    );
+    assert_eq!(r.code, 0);
+    assert_invalid(&r.json(), &["P[0][0]", "f32"]);
+    // A bad precision is a usage error.
+    let r = run(&["solve", &path, "--precision", "f16"], None);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("--precision"), "{}", r.stderr);
+}

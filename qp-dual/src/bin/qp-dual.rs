@@ -1,7 +1,7 @@
 //! `qp-dual`: solve QPs given in the qp-json format (see the `json` module docs).
 //!
 //! ```text
-//! qp-dual solve FILE [--repeat N] [--simd LEVEL]
+//! qp-dual solve FILE [--repeat N] [--simd LEVEL] [--precision f64|f32]
 //! ```
 //!
 //! Exit status: 0 when the file was read and parsed (whatever the problems' statuses, even
@@ -14,14 +14,14 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use qp_dual::json::{self, JsonProblem, SolutionRecord};
-use qp_dual::SimdLevel;
+use qp_dual::{DenseProblem, Real, SimdLevel};
 use serde_json::{json, Value};
 
 const USAGE: &str = "\
 qp-dual: a dense dual active-set (Goldfarb-Idnani) QP solver
 
 usage:
-    qp-dual solve FILE [--repeat N] [--simd LEVEL]
+    qp-dual solve FILE [--repeat N] [--simd LEVEL] [--precision f64|f32]
     qp-dual --help
 
     solve FILE      solve the problem(s) in FILE (qp-json format: one problem object or an
@@ -33,6 +33,8 @@ usage:
                     beforehand) and add \"solve_ns\": {\"min\", \"median\", \"max\"}
     --simd LEVEL    the SIMD kernels: auto (default: the widest the CPU has), portable,
                     avx2, avx512 (a level the CPU lacks falls back to the best one below it)
+    --precision P   f64 (default) or f32: solve in single precision (the data rounded to
+                    f32, f32's default tolerances); the answer is written in the same JSON
 
 exit status: 0 when the file was parsed, whatever the problems' statuses (optimal,
 infeasible, max_iterations, not_convex, invalid_input, inaccurate); 1 when the file could not
@@ -43,6 +45,7 @@ struct Args {
     file: String,
     repeat: Option<usize>,
     simd: SimdLevel,
+    single: bool,
 }
 
 enum Command {
@@ -64,6 +67,7 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
     let mut file = None;
     let mut repeat = None;
     let mut simd = SimdLevel::Auto;
+    let mut single = false;
     while let Some(arg) = iter.next() {
         let arg = arg.as_str();
         // `--name value` or `--name=value`.
@@ -102,6 +106,14 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
             };
             continue;
         }
+        if let Some(v) = option("--precision")? {
+            single = match v.as_str() {
+                "f64" => false,
+                "f32" => true,
+                other => return Err(format!("--precision is f64 or f32, not '{other}'")),
+            };
+            continue;
+        }
         if arg == "-h" || arg == "--help" {
             return Ok(Command::Help);
         }
@@ -114,7 +126,12 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
         file = Some(arg.to_string());
     }
     let file = file.ok_or_else(|| "solve needs a FILE (or - for standard input)".to_string())?;
-    Ok(Command::Solve(Args { file, repeat, simd }))
+    Ok(Command::Solve(Args {
+        file,
+        repeat,
+        simd,
+        single,
+    }))
 }
 
 fn read_input(file: &str) -> Result<String, String> {
@@ -129,22 +146,63 @@ fn read_input(file: &str) -> Result<String, String> {
     Ok(text)
 }
 
-/// Solves one problem, and times `repeat` more cold solves of it with the same workspace.
-fn solve_one(problem: &JsonProblem, repeat: Option<usize>, simd: SimdLevel) -> Value {
+/// Solves one problem (in f32 if `single`), and times `repeat` more cold solves of it with
+/// the same workspace.
+fn solve_one(problem: &JsonProblem, repeat: Option<usize>, simd: SimdLevel, single: bool) -> Value {
+    let name = problem.name.as_deref();
     let dense = match &problem.problem {
         Ok(p) => p,
-        Err(e) => {
-            return SolutionRecord::invalid_input(problem.name.as_deref(), e.message.clone())
-                .to_json()
-        }
+        Err(e) => return SolutionRecord::invalid_input(name, e.message.clone()).to_json(),
     };
+    if !single {
+        return solve_in(dense, name, repeat, simd);
+    }
+    let rounded: DenseProblem<f32> = dense.cast();
+    match beyond_f32(dense) {
+        Some(message) => SolutionRecord::invalid_input(name, message).to_json(),
+        None => solve_in(&rounded, name, repeat, simd),
+    }
+}
+
+/// The first matrix or vector entry that is finite in f64 but overflows f32 (sides and
+/// bounds that overflow are infinite in either precision and fine).
+fn beyond_f32(problem: &DenseProblem) -> Option<String> {
+    let n = problem.n.max(1);
+    let arrays: [(&str, &[f64], bool); 5] = [
+        ("P", &problem.p, true),
+        ("q", &problem.q, false),
+        ("A", &problem.a, true),
+        ("b", &problem.b, false),
+        ("C", &problem.c, true),
+    ];
+    arrays.iter().find_map(|&(name, values, matrix)| {
+        let k = values
+            .iter()
+            .position(|&v| v.is_finite() && !(v as f32).is_finite())?;
+        let at = if matrix {
+            format!("{name}[{}][{}]", k / n, k % n)
+        } else {
+            format!("{name}[{k}]")
+        };
+        Some(format!(
+            "{at} = {:e} is beyond the range of f32 (largest {:e}); solve it in f64",
+            values[k],
+            f32::MAX
+        ))
+    })
+}
+
+fn solve_in<T: Real>(
+    dense: &DenseProblem<T>,
+    name: Option<&str>,
+    repeat: Option<usize>,
+    simd: SimdLevel,
+) -> Value {
     let view = dense.as_problem();
     let mut solver = dense.solver();
     solver.settings.simd = simd;
     let error = solver.solve(&view).err();
-    let mut value =
-        SolutionRecord::from_solve(problem.name.as_deref(), &view, error, &solver.solution())
-            .to_json();
+    let mut value = SolutionRecord::from_solve(name, &view, error, &solver.solution()).to_json();
     if let Some(n) = repeat {
         let mut times: Vec<u64> = Vec::with_capacity(n);
         for _ in 0..n {
@@ -222,7 +280,7 @@ fn main() -> ExitCode {
     let mut solutions: Vec<Value> = document
         .problems()
         .iter()
-        .map(|p| solve_one(p, args.repeat, args.simd))
+        .map(|p| solve_one(p, args.repeat, args.simd, args.single))
         .collect();
     let output = if document.is_array() {
         Value::Array(solutions)
