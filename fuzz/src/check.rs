@@ -58,6 +58,11 @@ impl Precision {
     pub fn scaled(&self, f64_value: f64) -> f64 {
         f64_value.max(f64_value / f64::EPSILON * self.eps)
     }
+    /// An absolute floor near the bottom of the exponent range: `f64_value` in f64, as many
+    /// smallest normal numbers in another precision (an f32 objective of 1e-50 is 0).
+    pub fn tiny(&self, f64_value: f64) -> f64 {
+        f64_value.max(f64_value / f64::MIN_POSITIVE * self.min_positive)
+    }
 }
 
 /// How much looser than the solver's own final check these checks are.
@@ -261,7 +266,8 @@ pub fn check_optimal<T: Real>(
     let same = if !objective_abs.is_finite() && sol.objective.is_finite() {
         true
     } else if objective.is_finite() {
-        (sol.objective - objective).abs() <= precision.scaled(1e-9) * objective_abs + 1e-300
+        (sol.objective - objective).abs()
+            <= precision.scaled(1e-9) * objective_abs + precision.tiny(1e-300)
     } else {
         sol.objective == objective || (sol.objective.is_nan() && objective.is_nan())
     };

@@ -324,10 +324,11 @@ pub(crate) mod imp {
                 big
             };
         }
-        let inv = T::ONE / big;
+        // Divide rather than multiply by `1 / big`: for a subnormal `big` that reciprocal
+        // overflows (and the norm would come out infinite).
         let mut acc = T::ZERO;
         for &v in x {
-            let t = v * inv;
+            let t = v / big;
             acc += t * t;
         }
         big * acc.sqrt()

@@ -1040,3 +1040,38 @@ fn d9_contradiction_below_eps_abs_is_feasible_and_above_it_infeasible() {
     }
     infeasible(&big, None);
 }
+
+/// D13 (fuzz/README.md): a subnormal unconstrained minimum (`-q / P`) made the scaled 2-norm
+/// infinite (it multiplied by `1 / max|x|`), and with it every primal tolerance: a bound far
+/// from that minimum went unseen and the answer was called optimal. In both precisions.
+#[test]
+fn subnormal_iterates_do_not_blind_the_primal_test() {
+    use qp_dual::{DenseProblem, Status};
+    // f64: x0 = -1e-10 / 1e300 = -1e-310 (subnormal); the bounds put x at 1.
+    let mut qp = DenseProblem::new(1);
+    qp.p = vec![1e300];
+    qp.q = vec![1e-10];
+    qp.set_bound(0, 1.0, 2.0);
+    let mut solver = qp.solver();
+    let sol = solver.solve(&qp.as_problem()).unwrap();
+    assert_eq!(sol.status, Status::Optimal);
+    assert_eq!(sol.x[0], 1.0);
+    // f32: x0 = -1e-16 / 1e30 = -1e-46 (subnormal in f32).
+    let mut single = DenseProblem::<f32>::new(1);
+    single.p = vec![1e30];
+    single.q = vec![1e-16];
+    single.set_bound(0, 1.0, 2.0);
+    let mut solver = single.solver();
+    let sol = solver.solve(&single.as_problem()).unwrap();
+    assert_eq!(sol.x[0], 1.0);
+    // The fuzz input: P ~ 1e26, a variable fixed at 1e8. The objective (5e41) overflows
+    // f32, so the answer cannot be verified; it must not be called optimal.
+    let mut fixed = DenseProblem::<f32>::new(2);
+    fixed.p = vec![1e26, 1e20, 1e20, 1e26];
+    fixed.q = vec![0.0, 1e-19];
+    fixed.set_bound(0, 0.0, 0.0);
+    fixed.set_bound(1, 1e8, 1e8);
+    let mut solver = fixed.solver();
+    assert!(solver.solve(&fixed.as_problem()).is_err());
+    assert_ne!(solver.solution().status, Status::Optimal);
+}

@@ -113,7 +113,8 @@ fn vector_ops<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String
     let norm: f64 = xf.iter().map(|a| a * a).sum::<f64>().sqrt();
     close("norm2", k.norm2(&x).to_f64(), norm, norm, tol::<T>(n, 2.0))?;
     // Scaled far beyond the range of a plain sum of squares.
-    for scale in [1e200, 1e-200, 1e30, 1e-30] {
+    // Subnormal entries too (1e-310 in f64, 1e-40 in f32): 1 / max|x| overflows there.
+    for scale in [1e200, 1e-200, 1e30, 1e-30, 1e-310, 1e-40] {
         let s = T::from_f64(scale);
         if s == T::ZERO || !s.is_finite() {
             continue; // beyond the range of T
