@@ -511,11 +511,14 @@ pub(crate) mod imp {
         }
     }
 
-    /// Most vectors a register-blocked loop keeps in registers. Unoptimized builds use 4:
-    /// without optimization every inlined block variant keeps its own stack slots, and with
-    /// eight variants of 512-bit vectors the AVX-512 factorization needed more than the 2 MB
-    /// of a spawned thread's stack.
-    const BLOCK: usize = if cfg!(debug_assertions) { 4 } else { 8 };
+    /// Most vectors a register-blocked loop keeps in registers. 8 ran 10 to 15 % fewer
+    /// instructions on 26 to 38 variables (callgrind: 91k against 104k on the MO-QP, 270k
+    /// against 298k on dense 38/24/8), but every kernel is inlined once per block width (and
+    /// per instruction set and scalar), and with 8 widths a release build of the command
+    /// line (both precisions) took 12 CPU minutes against 3, and an unoptimized AVX-512
+    /// factorization overflowed a 2 MB thread stack. See the issue notes for the way out
+    /// (an outlined function per width).
+    const BLOCK: usize = 4;
 
     /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
     /// length `n`, and its length: the blocks register-blocked loops run over.
@@ -534,14 +537,6 @@ pub(crate) mod imp {
                 1 => $f::<$S, $T, 1 $(, $c)*>($($arg),*),
                 2 => $f::<$S, $T, 2 $(, $c)*>($($arg),*),
                 3 => $f::<$S, $T, 3 $(, $c)*>($($arg),*),
-                #[cfg(not(debug_assertions))]
-                4 => $f::<$S, $T, 4 $(, $c)*>($($arg),*),
-                #[cfg(not(debug_assertions))]
-                5 => $f::<$S, $T, 5 $(, $c)*>($($arg),*),
-                #[cfg(not(debug_assertions))]
-                6 => $f::<$S, $T, 6 $(, $c)*>($($arg),*),
-                #[cfg(not(debug_assertions))]
-                7 => $f::<$S, $T, 7 $(, $c)*>($($arg),*),
                 _ => $f::<$S, $T, BLOCK $(, $c)*>($($arg),*),
             }
         };
