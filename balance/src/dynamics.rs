@@ -189,7 +189,8 @@ impl Data {
     pub fn gravity(&self) -> &DVector<f64> {
         &self.gravity
     }
-    /// The whole joint-space inertia matrix `M(q)`, after [`crba`] (not [`compute_all`]).
+    /// The whole joint-space inertia matrix `M(q)`, after [`crba`] or
+    /// [`mass_matrix_after_compute_all`] (not [`compute_all`] alone).
     pub fn mass_matrix(&self) -> &DMatrix<f64> {
         &self.mass_matrix
     }
@@ -492,10 +493,30 @@ pub fn point_acceleration(model: &Model, data: &Data, frame: FrameId) -> Vector3
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMatrix<f64> {
     forward_kinematics(model, data, q);
     composite_pass(model, data);
-    let bodies = model.bodies();
     let base = data.omi[0];
     let total = data.ocomposite[0];
     base_block(&base, &total, &mut data.a_b);
+    for b in 1..model.bodies().len() {
+        let f = data.ocomposite[b].mul_motion(&data.os[b]);
+        let col = base.act_inv_force(&f).to_vector();
+        data.a_b.set_column(model.idx_v(b), &col);
+    }
+    mass_matrix_pass(model, data);
+    &data.mass_matrix
+}
+
+/// The whole `M(q)` at the state of the last [`compute_all`], from the composite inertias
+/// and the `A_B` it already computed: the last pass of [`crba`] without repeating the
+/// kinematics (the torque controllers need `M` every step). Allocates nothing.
+pub fn mass_matrix_after_compute_all<'d>(model: &Model, data: &'d mut Data) -> &'d DMatrix<f64> {
+    mass_matrix_pass(model, data);
+    &data.mass_matrix
+}
+
+/// The joint block of `M` from the composite inertias (`M[a, b] = S_a . (I^c_b S_b)` for `a`
+/// supporting `b`), the base rows and columns from `A_B`.
+fn mass_matrix_pass(model: &Model, data: &mut Data) {
+    let bodies = model.bodies();
     data.mass_matrix.fill(0.0);
     for b in 1..bodies.len() {
         let vb = model.idx_v(b);
@@ -508,8 +529,6 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMat
             data.mass_matrix[(vb, va)] = m;
             a = bodies[a].parent().unwrap_or(0);
         }
-        let col = base.act_inv_force(&f).to_vector();
-        data.a_b.set_column(vb, &col);
     }
     for r in 0..6 {
         for c in 0..model.nv() {
@@ -518,7 +537,6 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &DVector<f64>) -> &'d DMat
             data.mass_matrix[(c, r)] = v;
         }
     }
-    &data.mass_matrix
 }
 
 /// Inverse dynamics by the recursive Newton-Euler algorithm in body frames, with gravity:

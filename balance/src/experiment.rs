@@ -9,8 +9,14 @@
 //!
 //! Timing ([`StepTiming`], `std::time::Instant`, at every step):
 //! - `dynamics`: [`BalanceController::update`] (dynamics, task Jacobians, stabilizer);
-//! - `fo`: FO formulate + solve; `mo`: MO formulate + solve; row 5's one QP is under `fo`
-//!   and counted as `all` (its `mo` is 0).
+//! - `fo`: FO formulate + solve; `mo`: MO formulate + solve (row 6: the JSID QP); the one
+//!   QP of rows 5 and 7 is under `fo` and counted as `all` (its `mo` is 0).
+//!
+//! Rows 6 and 7 are torque controllers; here their accelerations are integrated like the
+//! others' (the torques are checked against a physics engine by the Python package's MuJoCo
+//! run). Every row's torques are recorded: rows 1-5 those that their accelerations and
+//! wrenches imply by (4) ([`BalanceController::evaluate_dynamics`], outside the timed
+//! parts).
 //!
 //! A step allocates nothing (see the allocation test).
 
@@ -130,6 +136,10 @@ pub struct StepRecord {
     pub foot_drift: f64,
     /// Largest sole rotation from its initial placement (rad).
     pub foot_rotation_drift: f64,
+    /// Largest excess of a joint torque over its limit (N m).
+    pub torque_limit_violation: f64,
+    /// `|M qdd + b + g - S^T tau - J_c^T F|_inf`.
+    pub dynamics_residual: f64,
     /// QP iterations of FO (or the one QP).
     pub fo_iterations: usize,
     /// QP iterations of MO.
@@ -193,6 +203,7 @@ impl Simulation {
     /// metrics of the step, then integration to `t + dt`. Allocates nothing.
     pub fn step(&mut self) -> Result<StepRecord, ControlError> {
         let timing = self.control()?;
+        self.controller.evaluate_dynamics();
         let record = self.observe(timing);
         // Semi-implicit Euler.
         let dt = self.config.dt;
@@ -262,6 +273,8 @@ impl Simulation {
             _ => (its.next().unwrap_or(0), its.next().unwrap_or(0)),
         };
         let last = &ctl.stabilizer().last;
+        let torque_limit_violation = ctl.torque_limit_violation();
+        let dynamics_residual = ctl.dynamics_residual().amax();
         StepRecord {
             t: self.t,
             timing,
@@ -274,6 +287,8 @@ impl Simulation {
             friction_violation,
             foot_drift: drift,
             foot_rotation_drift: rot_drift,
+            torque_limit_violation,
+            dynamics_residual,
             fo_iterations,
             mo_iterations,
         }
@@ -341,6 +356,11 @@ pub struct Metrics {
     pub friction_violation_max_n: f64,
     pub wrench_residual_max: f64,
     pub momentum_residual_max: f64,
+    /// Largest excess of a joint torque over its `effort` limit (N m).
+    pub torque_limit_violation_max_nm: f64,
+    /// Largest `|M qdd + b + g - S^T tau - J_c^T F|_inf`; in rows 1-5 the joint rows define
+    /// the torques, so this is the momentum residual.
+    pub dynamics_residual_max: f64,
     pub qp_iterations_max: usize,
 }
 
@@ -353,6 +373,13 @@ pub struct RowResult {
     pub metrics: Metrics,
     /// The steps of the first run.
     pub records: Vec<StepRecord>,
+    /// The joint names, in the torques' order.
+    pub joint_names: Vec<String>,
+    /// The joint torques of every step of the first run (N m), row-major: step `k`'s are
+    /// `torques[k * n_joints..(k + 1) * n_joints]`.
+    pub torques: Vec<f64>,
+    /// The largest `|tau_j|` per joint over the first run (N m).
+    pub torque_max_abs: Vec<f64>,
     /// The final configuration and CoM of the first run.
     pub final_q: DVector<f64>,
     pub final_com: Vector3<f64>,
@@ -400,6 +427,8 @@ pub fn run_row_with(
     let mut all = Vec::with_capacity(steps * runs);
     let mut dynamics = Vec::with_capacity(steps * runs);
     let mut records = Vec::with_capacity(steps);
+    let nj = model.n_joints();
+    let mut torques = Vec::with_capacity(steps * nj);
     let mut final_q = DVector::zeros(0);
     let mut final_com = Vector3::zeros();
     let mut com_target = Vector3::zeros();
@@ -420,6 +449,7 @@ pub fn run_row_with(
             if run == 0 {
                 on_step(&sim, &rec);
                 records.push(rec);
+                torques.extend_from_slice(sim.controller.torques().as_slice());
             }
         }
         if run == 0 {
@@ -444,6 +474,10 @@ pub fn run_row_with(
         m.friction_violation_max_n = m.friction_violation_max_n.max(r.friction_violation);
         m.wrench_residual_max = m.wrench_residual_max.max(r.wrench_residual);
         m.momentum_residual_max = m.momentum_residual_max.max(r.momentum_residual);
+        m.torque_limit_violation_max_nm = m
+            .torque_limit_violation_max_nm
+            .max(r.torque_limit_violation);
+        m.dynamics_residual_max = m.dynamics_residual_max.max(r.dynamics_residual);
         m.qp_iterations_max = m
             .qp_iterations_max
             .max(r.fo_iterations)
@@ -452,7 +486,13 @@ pub fn run_row_with(
     metrics.com_error_max_after_2_5s_m = metrics
         .com_error_max_after_2_5s_m
         .max(metrics.com_error_final_m);
-    let nonseq = row == Row::NonSequential;
+    let mut torque_max_abs = vec![0.0f64; nj];
+    for step in torques.chunks_exact(nj.max(1)) {
+        for (m, t) in torque_max_abs.iter_mut().zip(step) {
+            *m = m.max(t.abs());
+        }
+    }
+    let nonseq = row.one_qp();
     let timing = RowTiming {
         fo: if nonseq {
             Stats::default()
@@ -473,6 +513,9 @@ pub fn run_row_with(
         timing,
         metrics,
         records,
+        joint_names: model.joint_names().to_vec(),
+        torques,
+        torque_max_abs,
         final_q,
         final_com,
         com_target,

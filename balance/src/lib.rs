@@ -72,7 +72,8 @@ pub mod task;
 pub use controllers::{BalanceController, ControlError, ControllerConfig, Formulation, Row};
 pub use dynamics::{
     compute_all, crba, forward_kinematics, frame_acceleration, frame_jacobian, integrate,
-    integrate_into, point_acceleration, point_jacobian, rnea, Data, ReferenceFrame,
+    integrate_into, mass_matrix_after_compute_all, point_acceleration, point_jacobian, rnea, Data,
+    ReferenceFrame,
 };
 pub use model::{Body, Frame, FrameId, Model, ModelError};
 pub use reference::References;

@@ -150,6 +150,13 @@ pub enum ModelError {
         /// Its upper limit.
         upper: f64,
     },
+    /// A `<limit>` whose `effort` is negative or not a number.
+    InvalidEffort {
+        /// The joint.
+        joint: String,
+        /// The value read.
+        effort: f64,
+    },
     /// No frame (link) of this name.
     UnknownFrame(String),
     /// No moving joint of this name.
@@ -218,6 +225,10 @@ impl fmt::Display for ModelError {
                 f,
                 "joint {joint:?} has lower limit {lower} above its upper limit {upper}"
             ),
+            ModelError::InvalidEffort { joint, effort } => write!(
+                f,
+                "joint {joint:?} has effort limit {effort}; it must be a non-negative number (N m)"
+            ),
             ModelError::UnknownFrame(name) => write!(f, "no frame (link) named {name:?} in the model"),
             ModelError::UnknownJoint(name) => {
                 write!(f, "no revolute joint named {name:?} in the model")
@@ -240,6 +251,7 @@ pub struct Body {
     placement: Se3,
     axis: Vector3<f64>,
     limits: Option<(f64, f64)>,
+    effort: Option<f64>,
     inertia: Inertia,
     central: CentralInertia,
     /// `Some((k, sign))` when the joint placement has no rotation and the axis is `sign e_k`:
@@ -276,6 +288,11 @@ impl Body {
     /// continuous joint, a revolute joint without `<limit>`, and the base).
     pub fn limits(&self) -> Option<(f64, f64)> {
         self.limits
+    }
+    /// The joint's torque limit (N m) from its `<limit effort>`: `|tau| <= effort`. `None`
+    /// without a `<limit>` or `effort` attribute, and for the base.
+    pub fn effort(&self) -> Option<f64> {
+        self.effort
     }
     /// The body's inertia about its own origin, in its own axes, including welded links.
     pub fn inertia(&self) -> &Inertia {
@@ -347,6 +364,7 @@ struct RawJoint {
     origin: Se3,
     axis: Vector3<f64>,
     limits: Option<(f64, f64)>,
+    effort: Option<f64>,
 }
 
 /// What the XML says, before any tree is built.
@@ -598,6 +616,21 @@ fn parse_joint(
         }
         _ => None,
     };
+    // The torque limit, on revolute and continuous joints alike (the URDF requires
+    // `effort` on a revolute joint's <limit>; a missing one is taken as no limit).
+    let effort = match (moving, child(node, "limit")) {
+        (true, Some(l)) if l.attribute("effort").is_some() => {
+            let [effort] = numbers::<1>(l, "effort", &ctx, None)?;
+            if !(effort >= 0.0) {
+                return Err(ModelError::InvalidEffort {
+                    joint: name,
+                    effort,
+                });
+            }
+            Some(effort)
+        }
+        _ => None,
+    };
     Ok(RawJoint {
         name,
         moving,
@@ -606,6 +639,7 @@ fn parse_joint(
         origin,
         axis,
         limits,
+        effort,
     })
 }
 
@@ -682,6 +716,7 @@ fn number(raw: RawRobot, tree: &Tree) -> Model {
                         joint.limits,
                     );
                     b.axis = joint.axis;
+                    b.effort = joint.effort;
                     bodies.push(b);
                     joint_names.push(joint.name.clone());
                     (bodies.len() - 1, Se3::identity())
@@ -747,6 +782,7 @@ impl Body {
             placement,
             axis: Vector3::zeros(),
             limits,
+            effort: None,
             inertia: Inertia::zero(),
             central: CentralInertia::default(),
             fast_axis: None,
@@ -934,6 +970,8 @@ mod tests {
         // Limits from <limit>: the knee bends one way.
         let knee = m.joint_index("r_knee_pitch").unwrap();
         assert_eq!(m.bodies()[m.joint_body(knee)].limits(), Some((0.0, 2.4)));
+        assert_eq!(m.bodies()[m.joint_body(knee)].effort(), Some(2.5));
+        assert_eq!(m.bodies()[0].effort(), None);
         let sole = m.frame(m.frame_id("r_sole").unwrap()).body();
         assert_eq!(m.supporting_columns(sole), vec![11, 10, 9, 8, 7, 6]);
     }

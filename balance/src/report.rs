@@ -47,8 +47,9 @@ pub const PAPER: [PaperRow; 5] = [
     },
 ];
 
-fn paper(row: Row) -> &'static PaperRow {
-    &PAPER[row.number() - 1]
+/// The paper's figures for `row` (none for the torque rows 6 and 7, which it does not time).
+fn paper(row: Row) -> Option<&'static PaperRow> {
+    PAPER.get(row.number() - 1)
 }
 
 fn cell(ours: &Stats, paper: Option<(f64, f64)>, nonseq: bool) -> String {
@@ -60,7 +61,7 @@ fn cell(ours: &Stats, paper: Option<(f64, f64)>, nonseq: bool) -> String {
             "{:>6.2} / {:>5.2} ({:>5.1}/{:>5.1})",
             ours.max, ours.avg, pm, pa
         ),
-        None => format!("{:>6.2} / {:>5.2}", ours.max, ours.avg),
+        None => format!("{:<27}", format!("{:>6.2} / {:>5.2}", ours.max, ours.avg)),
     }
 }
 
@@ -82,17 +83,21 @@ pub fn table(results: &[RowResult], title: &str) -> String {
     );
     for r in results {
         let p = paper(r.row);
-        let ns = r.row == Row::NonSequential;
+        let ns = r.row.one_qp();
         let t = &r.timing;
+        let speed_up = match p {
+            Some(p) => format!("{:>7.1}x", p.all.1 / t.all.avg),
+            None => format!("{:>8}", "-"),
+        };
         let _ = writeln!(
             s,
-            "{:<3} {:<18} {} {} {} {:>7.1}x | {:>7.2} {:>7.2} {:>9.2}",
+            "{:<3} {:<18} {} {} {} {} | {:>7.2} {:>7.2} {:>9.2}",
             r.row.number(),
             r.row.label(),
-            cell(&t.fo, p.fo, ns),
-            cell(&t.mo, p.mo, ns),
-            cell(&t.all, Some(p.all), false),
-            p.all.1 / t.all.avg,
+            cell(&t.fo, p.and_then(|p| p.fo), ns),
+            cell(&t.mo, p.and_then(|p| p.mo), ns),
+            cell(&t.all, p.map(|p| p.all), false),
+            speed_up,
             t.all.median,
             t.all.p99,
             t.dynamics.median,
@@ -100,7 +105,9 @@ pub fn table(results: &[RowResult], title: &str) -> String {
     }
     s.push_str(
         "speed-up: the paper's All average over ours. median / p99: All; dynamics (median): \
-         kinematics, A_B, C_B, G_B, Jacobians, Jdot qd and the references, not in All.\n",
+         kinematics, A_B, C_B, G_B, Jacobians, Jdot qd and the references, not in All \
+         (rows 6-7: with the whole mass matrix). Rows 6-7 are the torque rows (the paper's \
+         JSID path, not timed in the paper); row 6's MO column is its JSID QP.\n",
     );
     s
 }
@@ -110,7 +117,7 @@ pub fn metrics_table(results: &[RowResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<3} {:>11} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10} {:>6}",
+        "{:<3} {:>11} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>6}",
         "row",
         "CoM err end",
         "max >2.5 s",
@@ -119,18 +126,33 @@ pub fn metrics_table(results: &[RowResult]) -> String {
         "friction",
         "wrench res",
         "moment res",
+        "dyn res",
+        "tau max",
+        "tau > lim",
         "QP it"
     );
     let _ = writeln!(
         s,
-        "{:<3} {:>11} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10} {:>6}",
-        "", "[mm]", "[mm]", "[mm]", "[mrad]", "[N]", "[N, Nm]", "[N, Nm]", "max"
+        "{:<3} {:>11} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>6}",
+        "",
+        "[mm]",
+        "[mm]",
+        "[mm]",
+        "[mrad]",
+        "[N]",
+        "[N, Nm]",
+        "[N, Nm]",
+        "[N, Nm]",
+        "[Nm]",
+        "[Nm]",
+        "max"
     );
     for r in results {
         let m = &r.metrics;
+        let tau_max = r.torque_max_abs.iter().copied().fold(0.0, f64::max);
         let _ = writeln!(
             s,
-            "{:<3} {:>11.4} {:>11.4} {:>10.5} {:>10.5} {:>10.2e} {:>10.2e} {:>10.2e} {:>6}",
+            "{:<3} {:>11.4} {:>11.4} {:>10.5} {:>10.5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.3} {:>10.2e} {:>6}",
             r.row.number(),
             m.com_error_final_m * 1e3,
             m.com_error_max_after_2_5s_m * 1e3,
@@ -139,12 +161,17 @@ pub fn metrics_table(results: &[RowResult]) -> String {
             m.friction_violation_max_n,
             m.wrench_residual_max,
             m.momentum_residual_max,
+            m.dynamics_residual_max,
+            tau_max,
+            m.torque_limit_violation_max_nm,
             m.qp_iterations_max
         );
     }
     s.push_str(
         "friction: worst violation of the pyramid; wrench res: max |P_c F - F_B^ref|; \
-         moment res: max |A_B qdd + C_B + G_B - P_c F| (inf-norms over the steps).\n",
+         moment res: max |A_B qdd + C_B + G_B - P_c F|; dyn res: max |M qdd + b + g - S^T tau \
+         - J_c^T F| (inf-norms over the steps); tau max: the largest joint torque (rows 1-5: \
+         implied by (4)); tau > lim: its largest excess over the URDF's effort limit.\n",
     );
     s
 }
@@ -153,7 +180,8 @@ fn stats_json(s: &Stats) -> Value {
     json!({"max": s.max, "avg": s.avg, "median": s.median, "p99": s.p99})
 }
 
-/// The results as the JSON of docs/balance.md.
+/// The results as the JSON of docs/balance.md; `weight_n` is the robot's weight `m g` (the
+/// scale of the dynamics residual).
 pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Value {
     let runs = results.first().map_or(0, |r| r.runs);
     let rows: Vec<Value> = results
@@ -161,8 +189,14 @@ pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Va
         .map(|r| {
             let t = &r.timing;
             let m = &r.metrics;
-            let ns = r.row == Row::NonSequential;
+            let ns = r.row.one_qp();
             let part = |s: &Stats| if ns { Value::Null } else { stats_json(s) };
+            let torque_max: serde_json::Map<String, Value> = r
+                .joint_names
+                .iter()
+                .zip(&r.torque_max_abs)
+                .map(|(n, t)| (n.clone(), json!(t)))
+                .collect();
             json!({
                 "row": r.row.number(),
                 "fo": r.row.fo(),
@@ -181,8 +215,11 @@ pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Va
                     "friction_violation_max_n": m.friction_violation_max_n,
                     "wrench_residual_max": m.wrench_residual_max,
                     "momentum_residual_max": m.momentum_residual_max,
+                    "dynamics_residual_max": m.dynamics_residual_max,
+                    "torque_limit_violation_max_nm": m.torque_limit_violation_max_nm,
                     "qp_iterations_max": m.qp_iterations_max,
                 },
+                "torque_max_abs_nm": torque_max,
             })
         })
         .collect();
@@ -201,6 +238,7 @@ pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Va
         "duration_s": config.duration,
         "runs": runs,
         "weights": weights_name,
+        "weight_n": config.weights.cop_force_scale,
         "rows": rows,
         "paper": {
             "solver": "QuadProg++ (Goldfarb-Idnani), Intel Core i7 3.4 GHz",
@@ -211,20 +249,26 @@ pub fn to_json(results: &[RowResult], config: &Config, weights_name: &str) -> Va
 }
 
 /// Writes `row<N>.csv` per row into `dir`: time, CoM and reference, per-foot normal force
-/// and CoP (sole frame), per-step timings (us).
+/// and CoP (sole frame), per-step timings (us), then the joint torques `tau_<joint>` (N m;
+/// rows 1-5: implied by (4)).
 pub fn write_csv(dir: &Path, results: &[RowResult]) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     for r in results {
         let path = dir.join(format!("row{}.csv", r.row.number()));
         let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
-        writeln!(
+        write!(
             f,
             "t,com_x,com_y,com_z,com_ref_x,com_ref_y,com_ref_z,fz_right,fz_left,\
              cop_right_x,cop_right_y,cop_left_x,cop_left_y,dynamics_us,fo_us,mo_us,all_us"
         )?;
-        for s in &r.records {
+        for name in &r.joint_names {
+            write!(f, ",tau_{name}")?;
+        }
+        writeln!(f)?;
+        let nj = r.joint_names.len();
+        for (k, s) in r.records.iter().enumerate() {
             let tm = &s.timing;
-            writeln!(
+            write!(
                 f,
                 "{:.3},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.6},{:.6},{:.9},{:.9},{:.9},{:.9},{:.3},{:.3},{:.3},{:.3}",
                 s.t,
@@ -245,18 +289,24 @@ pub fn write_csv(dir: &Path, results: &[RowResult]) -> std::io::Result<()> {
                 tm.mo_ns as f64 * 1e-3,
                 (tm.fo_ns + tm.mo_ns) as f64 * 1e-3,
             )?;
+            for t in r.torques.get(k * nj..(k + 1) * nj).unwrap_or(&[]) {
+                write!(f, ",{t:.6}")?;
+            }
+            writeln!(f)?;
         }
         f.flush()?;
     }
     Ok(())
 }
 
-const COLORS: [RGBColor; 5] = [
+const COLORS: [RGBColor; 7] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
     RGBColor(214, 39, 40),
     RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
 ];
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;

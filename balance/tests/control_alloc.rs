@@ -86,7 +86,14 @@ fn control_steps_of_every_row_allocate_nothing() {
                     "{name} {formulation:?} row {}: {n} allocations in 60 control steps",
                     row.number()
                 );
-                if matches!(row, Row::PinvQp | Row::QpQp | Row::NonSequential) {
+                if matches!(
+                    row,
+                    Row::PinvQp
+                        | Row::QpQp
+                        | Row::NonSequential
+                        | Row::QpJsid
+                        | Row::CompleteDynamics
+                ) {
                     assert!(iterations > 0);
                 }
             }

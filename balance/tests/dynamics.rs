@@ -470,3 +470,25 @@ fn integrate_follows_the_base_twist() {
     let q3 = integrate(&model, &q, &w);
     assert!((q3.rows(3, 4).norm() - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn the_mass_matrix_after_compute_all_is_crbas() {
+    let model = Model::humanoid();
+    let mut a = Data::new(&model);
+    let mut b = Data::new(&model);
+    for (q, qd) in states(&model, 5) {
+        compute_all(&model, &mut a, &q, &qd);
+        let m1 = balance::mass_matrix_after_compute_all(&model, &mut a).clone();
+        let m2 = crba(&model, &mut b, &q).clone();
+        assert!(max_abs(&(&m1 - &m2)) < 1e-12 * max_abs(&m2));
+        // And M qdd + b + g is RNEA's (an independent implementation).
+        let qdd = DVector::from_fn(model.nv(), |i, _| ((i * 7) % 5) as f64 - 2.0);
+        let tau = &m1 * &qdd + a.bias() + a.gravity();
+        let r = rnea(&model, &mut b, &q, &qd, &qdd).clone();
+        assert!(
+            (&tau - &r).amax() < 1e-9 * r.amax(),
+            "{}",
+            (&tau - &r).amax()
+        );
+    }
+}

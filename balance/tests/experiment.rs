@@ -1,7 +1,8 @@
 //! The CoM-shift experiment, short: every row once over the whole motion with the default
 //! weights (no repeated timing runs), on the paper's robot and on TALOS, checking that each
-//! controller balances the robot and that every QP answer satisfies KKT (checked here,
-//! independently of qp-dual's own verification).
+//! controller balances the robot, that every QP answer satisfies KKT (checked here,
+//! independently of qp-dual's own verification), and for the torque rows that the equation
+//! of motion and the torque limits hold.
 
 use balance::controllers::QpStage;
 use balance::experiment::{run_row_with, Config, Row, RowResult, Simulation, StepRecord};
@@ -189,20 +190,33 @@ fn run(robot: &Robot, config: &Config, row: Row) -> RowResult {
         "row {n}: feet rotate {} rad",
         m.foot_rotation_drift_max_rad
     );
-    if n <= 4 {
+    if n <= 4 || n == 6 {
         assert!(
             m.wrench_residual_max < 1e-6 * weight,
             "row {n}: wrench residual {}",
             m.wrench_residual_max
         );
     }
-    if matches!(n, 1 | 2 | 5) {
+    if matches!(n, 1 | 2 | 5 | 6 | 7) {
         assert!(
             m.momentum_residual_max < 1e-6 * weight,
             "row {n}: momentum residual {}",
             m.momentum_residual_max
         );
+        // The joint rows hold by definition in rows 1-5 and as QP rows in 6 and 7.
+        assert!(
+            m.dynamics_residual_max < 1e-6 * weight,
+            "row {n}: dynamics residual {}",
+            m.dynamics_residual_max
+        );
     }
+    if row.torque_controlled() {
+        assert_eq!(
+            m.torque_limit_violation_max_nm, 0.0,
+            "row {n}: torque limits violated"
+        );
+    }
+    assert_eq!(result.torques.len(), config.steps() * model.n_joints());
     if row.wrench_qp() {
         assert!(
             m.friction_violation_max_n < 1e-6,
@@ -266,6 +280,26 @@ fn row3_pinv_qp() {
 }
 
 #[test]
+fn row6_fo_qp_then_jsid() {
+    humanoid_row(Row::QpJsid);
+}
+
+#[test]
+fn row7_complete_dynamics() {
+    humanoid_row(Row::CompleteDynamics);
+}
+
+#[test]
+fn talos_rows_6_and_7() {
+    let robot = talos();
+    let config = config(&robot, true);
+    let r6 = run(&robot, &config, Row::QpJsid);
+    let r7 = run(&robot, &config, Row::CompleteDynamics);
+    assert!(r6.torque_max_abs.iter().any(|&t| t > 1.0));
+    assert!((r6.final_com - r7.final_com).norm() < 1e-3);
+}
+
+#[test]
 fn talos_rows_1_to_3() {
     let robot = talos();
     let config = config(&robot, true);
@@ -292,7 +326,7 @@ fn the_papers_formulation_runs_the_same_experiment() {
     let mut structured = paper;
     paper.formulation = Formulation::Paper;
     structured.formulation = Formulation::Structured;
-    for row in [Row::PinvPinv, Row::QpQp] {
+    for row in [Row::PinvPinv, Row::QpQp, Row::QpJsid] {
         let (model, task) = (&robot.model, &robot.task);
         let a = balance::experiment::run_row(model, task, &robot.posture, &paper, row, 1).unwrap();
         let b =
@@ -402,14 +436,29 @@ fn the_report_writes_json_csv_svg_and_qp_dumps() {
         results.push(r);
     }
     let table = report::table(&results, "test");
-    assert!(table.contains("431.0/406.0") && table.lines().count() >= 7);
+    assert!(table.contains("431.0/406.0") && table.lines().count() >= 9);
+    assert!(table.contains("JSID") && table.contains("(F,qdd,tau)"));
     let v = report::to_json(&results, &config, "default");
     assert_eq!(v["runs"], 2);
-    assert_eq!(v["rows"].as_array().unwrap().len(), 5);
+    assert_eq!(v["rows"].as_array().unwrap().len(), 7);
     assert_eq!(v["rows"][4]["fo"], "nonseq");
     assert!(v["rows"][4]["timing_us"]["fo"].is_null());
+    assert_eq!(v["rows"][5]["mo"], "jsid");
+    assert_eq!(v["rows"][6]["fo"], "cd");
+    assert!(v["rows"][6]["timing_us"]["mo"].is_null());
+    assert!((v["weight_n"].as_f64().unwrap() - 6.0 * 9.81).abs() < 1e-9);
     for key in ["max", "avg", "median", "p99"] {
         assert!(v["rows"][3]["timing_us"]["mo"][key].as_f64().unwrap() > 0.0);
+        assert!(v["rows"][5]["timing_us"]["mo"][key].as_f64().unwrap() > 0.0);
+    }
+    for row in 0..7 {
+        let tau = v["rows"][row]["torque_max_abs_nm"].as_object().unwrap();
+        assert_eq!(tau.len(), 20);
+        assert!(
+            tau["r_knee_pitch"].as_f64().unwrap() > 0.1,
+            "row {}",
+            row + 1
+        );
     }
     for key in [
         "com_error_final_m",
@@ -419,6 +468,8 @@ fn the_report_writes_json_csv_svg_and_qp_dumps() {
         "friction_violation_max_n",
         "wrench_residual_max",
         "momentum_residual_max",
+        "dynamics_residual_max",
+        "torque_limit_violation_max_nm",
         "qp_iterations_max",
     ] {
         assert!(v["rows"][0]["metrics"][key].is_number(), "{key}");
@@ -427,6 +478,13 @@ fn the_report_writes_json_csv_svg_and_qp_dumps() {
     report::write_csv(&dir, &results).unwrap();
     let csv = std::fs::read_to_string(dir.join("row4.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + config.steps());
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 17 + 20);
+    assert_eq!(header[17], "tau_r_hip_yaw");
+    let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
+    assert_eq!(last.len(), header.len());
+    let knee: f64 = last[17 + 3].parse().unwrap();
+    assert!(knee.abs() > 0.1, "the knee carries the robot: {knee}");
     report::write_plots(&dir, &results, &task.sole).unwrap();
     let svg = std::fs::read_to_string(dir.join("com_y.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("<text"));

@@ -305,3 +305,40 @@ fn truncated_or_mangled_urdf_never_panics() {
         let _ = Model::from_urdf_str(&s);
     }
 }
+
+#[test]
+fn effort_limits_are_read_and_checked() {
+    let with_limit = |limit: &str| {
+        robot(&format!(
+            "{}{}<joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"upper\"/><axis xyz=\"0 1 0\"/>{limit}</joint>",
+            link("base"),
+            link("upper"),
+        ))
+    };
+    let m = Model::from_urdf_str(&with_limit(
+        r#"<limit lower="-1" upper="1" effort="3.5" velocity="2"/>"#,
+    ))
+    .unwrap();
+    assert_eq!(m.bodies()[m.joint_body(0)].effort(), Some(3.5));
+    // No effort attribute, or no <limit>: no torque limit.
+    let m = Model::from_urdf_str(&with_limit(r#"<limit lower="-1" upper="1"/>"#)).unwrap();
+    assert_eq!(m.bodies()[m.joint_body(0)].effort(), None);
+    let m = Model::from_urdf_str(&with_limit("")).unwrap();
+    assert_eq!(m.bodies()[m.joint_body(0)].effort(), None);
+    // A negative or malformed one is an error naming the joint.
+    match Model::from_urdf_str(&with_limit(r#"<limit lower="-1" upper="1" effort="-2"/>"#)) {
+        Err(e @ ModelError::InvalidEffort { .. }) => {
+            assert!(e.to_string().contains("\"j\"") && e.to_string().contains("-2"))
+        }
+        other => panic!("{other:?}"),
+    }
+    match Model::from_urdf_str(&with_limit(r#"<limit effort="lots"/>"#)) {
+        Err(e @ ModelError::InvalidNumber { .. }) => assert!(e.to_string().contains("effort")),
+        other => panic!("{other:?}"),
+    }
+    // The shipped robots' limits.
+    let h = Model::humanoid();
+    for j in 0..h.n_joints() {
+        assert_eq!(h.bodies()[h.joint_body(j)].effort(), Some(2.5));
+    }
+}

@@ -537,6 +537,8 @@ fn table3(args: &[String]) -> Result<(), Failure> {
             let which = match name {
                 "FO-QP" => "fo",
                 "MO-QP" => "mo",
+                "JSID QP" => "jsid",
+                "CD QP" => "cd",
                 _ => "nonseq",
             };
             dumps.push((format!("row{}_{which}.json", row.number()), list));
@@ -570,7 +572,11 @@ fn table3(args: &[String]) -> Result<(), Failure> {
     if let Some(dir) = &csv_dir {
         report::write_csv(dir, &results)
             .map_err(|e| Failure::run(format!("cannot write CSV into {}: {e}", dir.display())))?;
-        println!("wrote {}/row1.csv .. row5.csv", dir.display());
+        println!(
+            "wrote {}/row1.csv .. row{}.csv",
+            dir.display(),
+            Row::ALL.len()
+        );
     }
     if let Some(dir) = &plot_dir {
         report::write_plots(dir, &results, &task.sole)

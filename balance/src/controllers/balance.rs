@@ -1,18 +1,21 @@
-//! The controller a control loop calls: one of the five rows of Table 3, built once, then
-//! called every tick with the state and the references.
+//! The controller a control loop calls: one of the rows of Table 3 (the paper's five, and
+//! the two torque rows of its JSID path), built once, then called every tick with the state
+//! and the references.
 
 use super::{
-    ControlError, FoPinv, FoQp, Inputs, MoPinv, MoPinvGains, MoQp, NonSequential, QpStage, Targets,
-    Weights, NF,
+    joint_space_residual, CompleteDynamics, ControlError, FoPinv, FoQp, Inputs, Jsid, MoPinv,
+    MoPinvGains, MoQp, NonSequential, QpStage, Targets, Weights, NF,
 };
 use crate::contact::ContactModel;
-use crate::dynamics::{compute_all, Data};
+use crate::dynamics::{compute_all, mass_matrix_after_compute_all, Data};
 use crate::model::Model;
 use crate::reference::{Gains, References, Stabilizer};
 use crate::task::{Layout, Task};
 use nalgebra::{DVector, SVector, Vector6};
 
-/// The five rows of Table 3: which force and motion optimizations run.
+/// The rows of Table 3: which force and motion optimizations run. Rows 1-5 are the paper's
+/// (accelerations, for a position-controlled robot); rows 6 and 7 its JSID path (torques,
+/// for a torque-controlled robot), which the paper describes but does not time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Row {
     /// 1: FO pseudo-inverse, MO pseudo-inverse.
@@ -25,19 +28,25 @@ pub enum Row {
     QpQp,
     /// 5: one QP over (F, qdd).
     NonSequential,
+    /// 6: FO QP, then the joint-space inverse dynamics, a QP over (qdd, tau).
+    QpJsid,
+    /// 7: one QP over (F, qdd, tau), the complete dynamics (CD).
+    CompleteDynamics,
 }
 
 impl Row {
-    /// All rows, in the paper's order.
-    pub const ALL: [Row; 5] = [
+    /// All rows: the paper's five, then the two torque rows.
+    pub const ALL: [Row; 7] = [
         Row::PinvPinv,
         Row::QpPinv,
         Row::PinvQp,
         Row::QpQp,
         Row::NonSequential,
+        Row::QpJsid,
+        Row::CompleteDynamics,
     ];
 
-    /// The paper's row number (1-5).
+    /// The row number (1-5 the paper's, 6 and 7 the torque rows).
     pub fn number(self) -> usize {
         match self {
             Row::PinvPinv => 1,
@@ -45,24 +54,34 @@ impl Row {
             Row::PinvQp => 3,
             Row::QpQp => 4,
             Row::NonSequential => 5,
+            Row::QpJsid => 6,
+            Row::CompleteDynamics => 7,
         }
     }
 
-    /// `"pinv"`, `"qp"` or `"nonseq"`.
+    /// The row of number `n` (1-7).
+    pub fn from_number(n: usize) -> Option<Row> {
+        Row::ALL.get(n.wrapping_sub(1)).copied()
+    }
+
+    /// `"pinv"`, `"qp"`, `"nonseq"` or `"cd"`.
     pub fn fo(self) -> &'static str {
         match self {
             Row::PinvPinv | Row::PinvQp => "pinv",
-            Row::QpPinv | Row::QpQp => "qp",
+            Row::QpPinv | Row::QpQp | Row::QpJsid => "qp",
             Row::NonSequential => "nonseq",
+            Row::CompleteDynamics => "cd",
         }
     }
 
-    /// `"pinv"`, `"qp"` or `"nonseq"`.
+    /// `"pinv"`, `"qp"`, `"nonseq"`, `"jsid"` or `"cd"`.
     pub fn mo(self) -> &'static str {
         match self {
             Row::PinvPinv | Row::QpPinv => "pinv",
             Row::PinvQp | Row::QpQp => "qp",
             Row::NonSequential => "nonseq",
+            Row::QpJsid => "jsid",
+            Row::CompleteDynamics => "cd",
         }
     }
 
@@ -74,12 +93,25 @@ impl Row {
             Row::PinvQp => "FO pinv + MO QP  ",
             Row::QpQp => "FO QP   + MO QP  ",
             Row::NonSequential => "one QP (F, qdd)  ",
+            Row::QpJsid => "FO QP   + JSID QP",
+            Row::CompleteDynamics => "one QP (F,qdd,tau)",
         }
     }
 
     /// Whether the wrenches come from a QP (with friction rows).
     pub fn wrench_qp(self) -> bool {
-        matches!(self, Row::QpPinv | Row::QpQp | Row::NonSequential)
+        !matches!(self, Row::PinvPinv | Row::PinvQp)
+    }
+
+    /// Whether the row's output is joint torques (a torque-controlled robot: rows 6 and 7)
+    /// rather than accelerations.
+    pub fn torque_controlled(self) -> bool {
+        matches!(self, Row::QpJsid | Row::CompleteDynamics)
+    }
+
+    /// Whether one QP computes everything (rows 5 and 7: their time is reported as a whole).
+    pub fn one_qp(self) -> bool {
+        matches!(self, Row::NonSequential | Row::CompleteDynamics)
     }
 }
 
@@ -137,19 +169,22 @@ enum ForceStage {
     Pinv(FoPinv),
     Qp(Box<FoQp>),
     NonSequential(Box<NonSequential>),
+    CompleteDynamics(Box<CompleteDynamics>),
 }
 
 #[derive(Debug)]
 enum MotionStage {
     Pinv(Box<MoPinv>),
     Qp(Box<MoQp>),
-    /// Row 5: the accelerations came with the wrenches.
+    Jsid(Box<Jsid>),
+    /// Rows 5 and 7: the accelerations came with the wrenches.
     InForceStage,
 }
 
 /// A balance controller for one robot, task and row of Table 3: built once, then called
 /// every tick with `q`, `qd` and the [`References`]; returns the accelerations `qdd` and the
-/// contact wrenches. It owns every buffer it needs: a tick allocates nothing.
+/// contact wrenches, and in rows 6 and 7 the joint torques ([`BalanceController::torques`]).
+/// It owns every buffer it needs: a tick allocates nothing.
 ///
 /// A tick is [`BalanceController::step`], or its three parts (timed separately by the
 /// experiment): [`BalanceController::update`] (dynamics, task Jacobians, stabilizer),
@@ -168,6 +203,8 @@ pub struct BalanceController {
     motion: MotionStage,
     wrench: SVector<f64, NF>,
     qdd: DVector<f64>,
+    tau: DVector<f64>,
+    residual: DVector<f64>,
 }
 
 impl BalanceController {
@@ -183,30 +220,43 @@ impl BalanceController {
         let nv = model.nv();
         let inputs = Inputs::new(model, task);
         let w = config.weights;
-        let force = match config.row {
-            Row::PinvPinv | Row::PinvQp => ForceStage::Pinv(FoPinv::new(task.sole.half_width)),
-            Row::QpPinv | Row::QpQp => ForceStage::Qp(Box::new(FoQp::new(
-                model,
-                task,
-                &inputs,
-                w,
-                config.contact,
-                config.formulation,
-            ))),
-            Row::NonSequential => ForceStage::NonSequential(Box::new(NonSequential::new(
-                model,
-                task,
-                &inputs,
-                w,
-                config.contact,
-            ))),
-        };
+        let force =
+            match config.row {
+                Row::PinvPinv | Row::PinvQp => ForceStage::Pinv(FoPinv::new(task.sole.half_width)),
+                Row::QpPinv | Row::QpQp => ForceStage::Qp(Box::new(FoQp::new(
+                    model,
+                    task,
+                    &inputs,
+                    w,
+                    config.contact,
+                    config.formulation,
+                ))),
+                Row::NonSequential => ForceStage::NonSequential(Box::new(NonSequential::new(
+                    model,
+                    task,
+                    &inputs,
+                    w,
+                    config.contact,
+                ))),
+                Row::QpJsid => ForceStage::Qp(Box::new(FoQp::new(
+                    model,
+                    task,
+                    &inputs,
+                    w,
+                    config.contact,
+                    config.formulation,
+                ))),
+                Row::CompleteDynamics => ForceStage::CompleteDynamics(Box::new(
+                    CompleteDynamics::new(model, task, &inputs, w, config.contact),
+                )),
+            };
         let motion = match config.row {
             Row::PinvPinv | Row::QpPinv => {
                 MotionStage::Pinv(Box::new(MoPinv::new(nv, config.pinv, layout.as_ref())))
             }
             Row::PinvQp | Row::QpQp => MotionStage::Qp(Box::new(MoQp::new(nv, w, layout.as_ref()))),
-            Row::NonSequential => MotionStage::InForceStage,
+            Row::QpJsid => MotionStage::Jsid(Box::new(Jsid::new(&inputs, w))),
+            Row::NonSequential | Row::CompleteDynamics => MotionStage::InForceStage,
         };
         Ok(BalanceController {
             model: model.clone(),
@@ -220,6 +270,8 @@ impl BalanceController {
             motion,
             wrench: SVector::zeros(),
             qdd: DVector::zeros(nv),
+            tau: DVector::zeros(nv - 6),
+            residual: DVector::zeros(nv),
         })
     }
 
@@ -278,13 +330,17 @@ impl BalanceController {
         }
         compute_all(model, &mut self.data, q, qd);
         self.inputs.fill(model, &self.data, &self.task, q, qd);
+        if self.config.row.torque_controlled() {
+            mass_matrix_after_compute_all(model, &mut self.data);
+            self.inputs.fill_full_dynamics(&self.data);
+        }
         self.stabilizer
             .update(references, &self.inputs, &mut self.targets);
         Ok(())
     }
 
-    /// The force optimization (FO) for the last [`update`](Self::update); row 5's one QP
-    /// (wrenches and accelerations) runs here.
+    /// The force optimization (FO) for the last [`update`](Self::update); the one QP of rows
+    /// 5 and 7 (wrenches and accelerations, and row 7's torques) runs here.
     pub fn solve_forces(&mut self) -> Result<(), ControlError> {
         let (inp, tgt) = (&self.inputs, &self.targets);
         match &mut self.force {
@@ -301,11 +357,18 @@ impl BalanceController {
                 self.wrench = *c.wrench();
                 self.qdd.copy_from(c.qdd());
             }
+            ForceStage::CompleteDynamics(c) => {
+                c.solve(inp, tgt)?;
+                self.wrench = *c.wrench();
+                self.qdd.copy_from(c.qdd());
+                self.tau.copy_from(c.tau());
+            }
         }
         Ok(())
     }
 
-    /// The motion optimization (MO) for the last wrenches (nothing in row 5).
+    /// The motion optimization (MO) for the last wrenches: MO-pinv, MO-QP or row 6's JSID QP
+    /// (nothing in rows 5 and 7).
     pub fn solve_motion(&mut self) -> Result<(), ControlError> {
         let (inp, tgt) = (&self.inputs, &self.targets);
         match &mut self.motion {
@@ -317,9 +380,17 @@ impl BalanceController {
                 c.solve(inp, tgt, &self.wrench)?;
                 self.qdd.copy_from(c.qdd());
             }
+            MotionStage::Jsid(c) => {
+                c.solve(inp, tgt, &self.wrench)?;
+                self.qdd.copy_from(c.qdd());
+                self.tau.copy_from(c.tau());
+            }
             MotionStage::InForceStage => {}
         }
-        if !self.qdd.iter().all(|v| v.is_finite()) || !self.wrench.iter().all(|v| v.is_finite()) {
+        if !self.qdd.iter().all(|v| v.is_finite())
+            || !self.wrench.iter().all(|v| v.is_finite())
+            || !self.tau.iter().all(|v| v.is_finite())
+        {
             return Err(ControlError::NotFinite {
                 what: "the controller's output (a degenerate state)",
             });
@@ -334,6 +405,52 @@ impl BalanceController {
     /// The last wrenches `[F_R; F_L]`.
     pub fn wrench(&self) -> &SVector<f64, NF> {
         &self.wrench
+    }
+    /// The joint torques (velocity-column order, one per joint): in rows 6 and 7 the QP's,
+    /// after every step; in rows 1-5 those that the step's accelerations and wrenches imply
+    /// by the joint rows of the equation of motion (the paper's (4)), after
+    /// [`evaluate_dynamics`](Self::evaluate_dynamics) (zero before).
+    pub fn torques(&self) -> &DVector<f64> {
+        &self.tau
+    }
+    /// For the last step: in rows 1-5 the torques of (4) (into [`torques`](Self::torques));
+    /// in every row the residual of the equation of motion,
+    /// `M qdd + b + g - S^T tau - J_c^T F` (into
+    /// [`dynamics_residual`](Self::dynamics_residual)). Rows 1-5 compute the mass matrix
+    /// here (rows 6 and 7 have it from the step). Allocates nothing.
+    pub fn evaluate_dynamics(&mut self) {
+        if !self.config.row.torque_controlled() {
+            mass_matrix_after_compute_all(&self.model, &mut self.data);
+            self.inputs.fill_full_dynamics(&self.data);
+        }
+        joint_space_residual(&self.inputs, &self.qdd, &self.wrench, &mut self.residual);
+        let nv = self.residual.len();
+        if self.config.row.torque_controlled() {
+            for j in 6..nv {
+                self.residual[j] -= self.tau[j - 6];
+            }
+        } else {
+            for j in 6..nv {
+                self.tau[j - 6] = self.residual[j];
+                self.residual[j] = 0.0;
+            }
+        }
+    }
+    /// The residual of the equation of motion of the last
+    /// [`evaluate_dynamics`](Self::evaluate_dynamics) (nv): its first six entries are the
+    /// momentum residual `A_B qdd + C_B + G_B - P_c F`, the others the joint rows (zero in rows
+    /// 1-5, where the torques are defined by them).
+    pub fn dynamics_residual(&self) -> &DVector<f64> {
+        &self.residual
+    }
+    /// The largest excess of a torque over its joint's limit, `max_j (|tau_j| - effort_j)^+`
+    /// (N m), for the last [`torques`](Self::torques).
+    pub fn torque_limit_violation(&self) -> f64 {
+        self.tau
+            .iter()
+            .zip(self.inputs.effort.iter())
+            .map(|(t, e)| (t.abs() - e).max(0.0))
+            .fold(0.0, f64::max)
     }
     /// Foot `k`'s last wrench.
     pub fn foot_wrench(&self, k: usize) -> Vector6<f64> {
@@ -372,10 +489,12 @@ impl BalanceController {
         let fo = match &self.force {
             ForceStage::Qp(c) => Some(c.qp()),
             ForceStage::NonSequential(c) => Some(c.qp()),
+            ForceStage::CompleteDynamics(c) => Some(c.qp()),
             ForceStage::Pinv(_) => None,
         };
         let mo = match &self.motion {
             MotionStage::Qp(c) => Some(c.qp()),
+            MotionStage::Jsid(c) => Some(c.qp()),
             _ => None,
         };
         fo.into_iter().chain(mo)

@@ -1,4 +1,4 @@
-//! The five controllers of Table 3 (docs/balance.md, "The controllers"), for any robot with
+//! The controllers of Table 3 (docs/balance.md, "The controllers"), for any robot with
 //! two feet and two hand points, and the [`BalanceController`] that a control loop calls.
 //!
 //! | type | what | problem (paper's formulation / structured) |
@@ -8,6 +8,8 @@
 //! | [`MoQp`] | motion optimization, QP (17) | nv / 18 / 0; structured 6 + n_rest / 6 / 0 |
 //! | [`MoPinv`] | motion optimization, task-priority pseudo-inverses (14) | (18 x 18) / 6 x 6 blocks |
 //! | [`NonSequential`] | one QP over (F, qdd) | 12 + nv / 24 / 8 or 32 |
+//! | [`Jsid`] | row 6: joint-space inverse dynamics, QP over (qdd, tau) | 2 nv - 6 / nv + 12 / 0, torque bounds |
+//! | [`CompleteDynamics`] | row 7: one QP over (F, qdd, tau) | 2 nv + 6 / nv + 12 / 8 or 32, torque bounds |
 //!
 //! All of them read the same [`Inputs`] (the dynamics and the task frames' Jacobians, filled
 //! once per step by [`Inputs::fill`]) and [`Targets`] (what the stabilizer of
@@ -52,6 +54,7 @@
 mod balance;
 mod fo_pinv;
 mod fo_qp;
+mod jsid;
 mod legs;
 mod lin6;
 mod mo_pinv;
@@ -62,6 +65,7 @@ mod qp;
 pub use balance::{BalanceController, ControllerConfig, Formulation, Row};
 pub use fo_pinv::FoPinv;
 pub use fo_qp::FoQp;
+pub use jsid::{CompleteDynamics, Jsid};
 pub use mo_pinv::{MoPinv, MoPinvGains};
 pub use mo_qp::MoQp;
 pub use nonseq::NonSequential;
@@ -75,7 +79,7 @@ use crate::model::Model;
 use crate::spatial::Se3;
 use crate::task::{Task, TaskError};
 use core::fmt;
-use nalgebra::{DVector, Matrix3xX, Matrix6xX, SMatrix, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3xX, Matrix6xX, SMatrix, SVector, Vector3, Vector6};
 use qp_dual::SolveError;
 
 /// Contact-wrench components (2 feet x 6).
@@ -122,6 +126,14 @@ pub struct Inputs {
     pub mass: f64,
     /// Gravity's magnitude (m/s^2).
     pub g: f64,
+    /// The whole joint-space inertia matrix `M` (nv x nv), filled only for the rows that
+    /// solve the whole dynamics (6 and 7; [`Inputs::fill_full_dynamics`]), zero otherwise.
+    pub mass_matrix: DMatrix<f64>,
+    /// The whole `b + g` (velocity and gravity terms, nv), filled with `mass_matrix`.
+    pub nonlinear: DVector<f64>,
+    /// The joints' torque limits (N m), in velocity-column order like [`Inputs::theta`]
+    /// (`+inf` where the URDF gives none).
+    pub effort: DVector<f64>,
     /// Per foot, the bodies whose joints move it (the Jacobian's nonzero joint columns).
     feet_support: [Vec<usize>; 2],
     hands_support: [Vec<usize>; 2],
@@ -150,6 +162,14 @@ impl Inputs {
             com_velocity: Vector3::zeros(),
             mass: model.total_mass(),
             g: model.gravity().norm(),
+            mass_matrix: DMatrix::zeros(nv, nv),
+            nonlinear: DVector::zeros(nv),
+            effort: DVector::from_fn(nv - 6, |c, _| {
+                let b = (1..model.bodies().len())
+                    .find(|&b| model.idx_v(b) == c + 6)
+                    .expect("one joint per velocity column");
+                model.bodies()[b].effort().unwrap_or(f64::INFINITY)
+            }),
             feet_support: task.feet.map(support),
             hands_support: task.hands.map(support),
         }
@@ -199,6 +219,14 @@ impl Inputs {
         self.com = data.com();
         self.com_velocity = data.com_velocity();
         self.mass = data.total_mass();
+    }
+
+    /// The whole dynamics, `M` and `b + g`, from `data` (after [`crate::compute_all`] and
+    /// [`crate::mass_matrix_after_compute_all`]). Allocates nothing.
+    pub fn fill_full_dynamics(&mut self, data: &Data) {
+        self.mass_matrix.copy_from(data.mass_matrix());
+        self.nonlinear.copy_from(data.bias());
+        self.nonlinear += data.gravity();
     }
 
     /// The bodies whose joints move foot `k` (its sole Jacobian's nonzero joint columns are
@@ -262,6 +290,13 @@ pub struct Weights {
     pub w_sd: f64,
     /// `W_theta = w_theta I`.
     pub w_theta: f64,
+    /// The hands' tracking weight in the torque rows (6 and 7), where the hands are a cost
+    /// (`1/2 w_hand |J_m qdd + Jdot_m qd - Vd_m^ref|^2`) rather than rows: with the momentum
+    /// rows exact, hard hand rows would leave the QP the same near-singular hands' level that
+    /// MO-pinv has to damp.
+    pub w_hand: f64,
+    /// `1/2 w_tau |tau|^2`: the torque regularization of the torque rows (6 and 7).
+    pub w_tau: f64,
     /// Added to the diagonal of the wrench block of `P` (keeps it positive definite).
     pub regularization: f64,
 }
@@ -276,6 +311,8 @@ impl Weights {
             cop_min_share: 0.1,
             w_sd: 1.0,
             w_theta: 1.0e-4,
+            w_hand: 1.0,
+            w_tau: 1.0e-6,
             regularization: 1e-9,
         }
     }
@@ -477,6 +514,31 @@ pub(crate) fn write_motion_rows(
     inputs: &Inputs,
     targets: &Targets,
 ) {
+    write_feet_rows(a, b, n, r0, c0, inputs, targets);
+    let nv = inputs.nv();
+    for k in 0..2 {
+        for r in 0..3 {
+            let i = r0 + NF + 3 * k + r;
+            let row = &mut a[i * n + c0..i * n + c0 + nv];
+            for (c, out) in row.iter_mut().enumerate() {
+                *out = inputs.j_hands[k][(r, c)];
+            }
+            b[i] = targets.hands_acc[3 * k + r] - inputs.jdot_hands[3 * k + r];
+        }
+    }
+}
+
+/// The closed-chain rows `J_feet qdd = a_feet - Jdot qd` (12) into rows `r0..r0 + 12` of `a`
+/// (stride `n`), columns `c0..c0 + nv`.
+pub(crate) fn write_feet_rows(
+    a: &mut [f64],
+    b: &mut [f64],
+    n: usize,
+    r0: usize,
+    c0: usize,
+    inputs: &Inputs,
+    targets: &Targets,
+) {
     let nv = inputs.nv();
     for k in 0..2 {
         for r in 0..6 {
@@ -487,13 +549,127 @@ pub(crate) fn write_motion_rows(
             }
             b[i] = targets.feet_acc[k][r] - inputs.jdot_feet[k][r];
         }
+    }
+}
+
+/// The hands as a cost on the accelerations at `(o, o)`:
+/// `1/2 w_hand |J_m qdd + Jdot_m qd - Vd_m^ref|^2` adds `w_hand J_m^T J_m` to `P` and
+/// `w_hand J_m^T (Jdot_m qd - Vd_m^ref)` to `q`.
+pub(crate) fn add_hand_cost(
+    p: &mut [f64],
+    q: &mut [f64],
+    n: usize,
+    o: usize,
+    inputs: &Inputs,
+    targets: &Targets,
+    w: &Weights,
+) {
+    let nv = inputs.nv();
+    for k in 0..2 {
+        let jm = inputs.j_hands[k].as_slice(); // by columns of 3
+        let mut e = [0.0; 3];
         for r in 0..3 {
-            let i = r0 + NF + 3 * k + r;
-            let row = &mut a[i * n + c0..i * n + c0 + nv];
-            for (c, out) in row.iter_mut().enumerate() {
-                *out = inputs.j_hands[k][(r, c)];
-            }
-            b[i] = targets.hands_acc[3 * k + r] - inputs.jdot_hands[3 * k + r];
+            e[r] = inputs.jdot_hands[3 * k + r] - targets.hands_acc[3 * k + r];
         }
+        for i in 0..nv {
+            let ji = &jm[3 * i..3 * i + 3];
+            if ji.iter().all(|&v| v == 0.0) {
+                continue;
+            }
+            for j in 0..nv {
+                let jj = &jm[3 * j..3 * j + 3];
+                p[(o + i) * n + o + j] +=
+                    w.w_hand * (ji[0] * jj[0] + ji[1] * jj[1] + ji[2] * jj[2]);
+            }
+            q[o + i] += w.w_hand * (ji[0] * e[0] + ji[1] * e[1] + ji[2] * e[2]);
+        }
+    }
+}
+
+/// The equation of motion as equality rows `r0..r0 + nv` of `a` (stride `n`):
+/// `M qdd - S^T tau [- J_c^T F] = -(b + g) [+ J_c^T F]`, with the variables where `cols`
+/// says. Needs [`Inputs::fill_full_dynamics`].
+pub(crate) fn write_dynamics_rows(
+    a: &mut [f64],
+    b: &mut [f64],
+    n: usize,
+    r0: usize,
+    cols: DynamicsColumns<'_>,
+    inputs: &Inputs,
+) {
+    let DynamicsColumns {
+        qdd: c_qdd,
+        tau: c_tau,
+        wrench,
+    } = cols;
+    let nv = inputs.nv();
+    let m = inputs.mass_matrix.as_slice(); // symmetric: column i is row i
+    for i in 0..nv {
+        let row = &mut a[(r0 + i) * n..(r0 + i + 1) * n];
+        row.fill(0.0);
+        row[c_qdd..c_qdd + nv].copy_from_slice(&m[i * nv..(i + 1) * nv]);
+        if i >= 6 {
+            row[c_tau + i - 6] = -1.0;
+        }
+        b[r0 + i] = -inputs.nonlinear[i];
+    }
+    for k in 0..2 {
+        let j = inputs.j_feet[k].as_slice(); // by columns of 6: column i of J is row i of J^T
+        for i in 0..nv {
+            let ji = &j[6 * i..6 * i + 6];
+            match wrench {
+                WrenchIn::Variables(c_f) => {
+                    let row = &mut a[(r0 + i) * n..(r0 + i + 1) * n];
+                    for r in 0..6 {
+                        row[c_f + 6 * k + r] = -ji[r];
+                    }
+                }
+                WrenchIn::Given(f) => {
+                    let mut s = 0.0;
+                    for r in 0..6 {
+                        s += ji[r] * f[6 * k + r];
+                    }
+                    b[r0 + i] += s;
+                }
+            }
+        }
+    }
+}
+
+/// Where the variables of [`write_dynamics_rows`] are.
+#[derive(Clone, Copy)]
+pub(crate) struct DynamicsColumns<'a> {
+    /// The accelerations' first column.
+    pub qdd: usize,
+    /// The joint torques' first column (one per joint column).
+    pub tau: usize,
+    /// The wrenches: variables, or given (moved to the right-hand side).
+    pub wrench: WrenchIn<'a>,
+}
+
+/// Where the contact wrenches of [`write_dynamics_rows`] come from.
+#[derive(Clone, Copy)]
+pub(crate) enum WrenchIn<'a> {
+    /// QP variables, starting at this column.
+    Variables(usize),
+    /// Fixed (from FO).
+    Given(&'a SVector<f64, NF>),
+}
+
+/// The generalized force the state, the accelerations and the wrenches leave to the joints:
+/// `out = M qdd + b + g - J_c^T F` (nv). Its joint entries are the torques of (4); its base
+/// entries are the momentum residual `A_B qdd + C_B + G_B - P_c F`. Needs `M` and `b + g` in
+/// `inputs` ([`Inputs::fill_full_dynamics`]). Allocates nothing.
+pub fn joint_space_residual(
+    inputs: &Inputs,
+    qdd: &DVector<f64>,
+    wrench: &SVector<f64, NF>,
+    out: &mut DVector<f64>,
+) {
+    out.copy_from(&inputs.nonlinear);
+    out.gemv(1.0, &inputs.mass_matrix, qdd, 1.0);
+    for k in 0..2 {
+        let f = wrench.fixed_rows::<6>(6 * k);
+        out.gemv_tr(-1.0, &inputs.j_feet[k], &f, 1.0);
     }
 }

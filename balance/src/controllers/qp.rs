@@ -23,6 +23,7 @@ pub(crate) struct QpData<'a> {
     pub l: &'a mut [f64],
     pub u: &'a mut [f64],
     pub lb: &'a mut [f64],
+    pub ub: &'a mut [f64],
 }
 
 trait Backend: Send {
@@ -49,6 +50,7 @@ impl<const N: usize, const ME: usize, const MI: usize> Backend for Fixed<N, ME, 
             l: &mut qp.l,
             u: &mut qp.u,
             lb: &mut qp.lb,
+            ub: &mut qp.ub,
         }
     }
     fn problem(&self, bounds: bool) -> Problem<'_> {
@@ -116,6 +118,7 @@ impl Backend for Dyn {
             l: &mut self.l,
             u: &mut self.u,
             lb: &mut self.lb,
+            ub: &mut self.ub,
         }
     }
     fn problem(&self, bounds: bool) -> Problem<'_> {
@@ -201,7 +204,8 @@ impl QpStage {
     pub(crate) fn new(name: &'static str, n: usize, me: usize, mi: usize, bounds: bool) -> Self {
         let (backend, fixed) = backend!(n, me, mi;
             (12, 6, 8), (12, 6, 32), (6, 0, 8), (6, 0, 9), (6, 0, 32), (6, 0, 33),
-            (26, 18, 0), (14, 6, 0), (38, 24, 8), (38, 24, 32));
+            (26, 18, 0), (14, 6, 0), (38, 24, 8), (38, 24, 32),
+            (46, 38, 0), (58, 38, 8), (58, 38, 32));
         QpStage {
             name,
             backend,
@@ -245,7 +249,8 @@ impl QpStage {
         Ok(())
     }
 
-    /// The controller stage's name (`"FO-QP"`, `"MO-QP"`, `"non-sequential QP"`).
+    /// The controller stage's name (`"FO-QP"`, `"MO-QP"`, `"non-sequential QP"`,
+    /// `"JSID QP"`, `"CD QP"`).
     pub fn name(&self) -> &'static str {
         self.name
     }
