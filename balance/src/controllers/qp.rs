@@ -26,7 +26,7 @@ pub(crate) struct QpData<'a> {
     pub ub: &'a mut [f64],
 }
 
-trait Backend: Send {
+trait Backend: Send + Sync {
     fn data(&mut self) -> QpData<'_>;
     fn problem(&self, bounds: bool) -> Problem<'_>;
     fn solve(&mut self, bounds: bool) -> Result<Solution<'_>, SolveError>;
