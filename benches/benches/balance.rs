@@ -117,7 +117,16 @@ fn bench(c: &mut Criterion) {
     for (robot_name, robot) in robots() {
         let seq = state_at_1s(&robot, Row::QpQp);
         let ns = state_at_1s(&robot, Row::NonSequential);
-        for qp in seq.controller.qps().chain(ns.controller.qps()) {
+        let jsid = state_at_1s(&robot, Row::QpJsid);
+        let cd = state_at_1s(&robot, Row::CompleteDynamics);
+        // The torque rows' QPs (row 6's second, the JSID QP; row 7's one).
+        let torque_qps = jsid.controller.qps().skip(1).chain(cd.controller.qps());
+        for qp in seq
+            .controller
+            .qps()
+            .chain(ns.controller.qps())
+            .chain(torque_qps)
+        {
             let (n, me, mi) = qp.dims();
             let name = format!("{robot_name} {} {n}/{me}/{mi}", qp.name());
             compare(c, &name, &qp.problem());
@@ -129,6 +138,8 @@ fn bench(c: &mut Criterion) {
             ("MO-QP", Row::QpQp, false),
             ("MO-pinv", Row::PinvPinv, false),
             ("non-sequential", Row::NonSequential, true),
+            ("JSID (row 6)", Row::QpJsid, false),
+            ("CD (row 7)", Row::CompleteDynamics, true),
         ] {
             let mut sim = state_at_1s(&robot, row);
             g.bench_function(label, |b| {
