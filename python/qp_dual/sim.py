@@ -408,10 +408,12 @@ def run(robot: Robot, row: int, duration: float = 3.0, push_ns: float = 0.0,
 
 
 def push_sweep(robot: Robot, row: int, duration: float = 3.0, start: float = 0.1,
-               resolution: float = 0.02, limit: float = 20.0, **kwargs):
+               resolution: float = 0.02, limit: float = 60.0, **kwargs):
     """The largest lateral impulse on the base at t = 1 s (N s) that the robot survives
     (stands to the end of the run): doubling from ``start`` until it falls, then bisection
-    down to ``resolution``. Returns ``(largest survived, trials)``."""
+    down to ``resolution``. Returns ``(largest survived, trials)``; when the doubling passes
+    ``limit`` without a fall, the largest impulse tried (a lower bound; the last trial
+    survived)."""
     trials = []
 
     def survives(impulse):
@@ -448,7 +450,8 @@ def main(argv=None):
     parser.add_argument("--push", type=float, default=0.0,
                         help="one lateral impulse at t = 1 s (N s)")
     parser.add_argument("--armature", type=float, default=None,
-                        help="joint armature in MuJoCo (kg m^2; default 0)")
+                        help="joint armature in MuJoCo (kg m^2; default: 0 in the torque "
+                        f"rows, {SERVO_ARMATURE} in the position rows)")
     parser.add_argument("--kp", type=float, default=KP, help="position servos' stiffness")
     parser.add_argument("--kv", type=float, default=KV, help="position servos' damping")
     parser.add_argument("--contact", choices=CONTACTS, default="stiff",
@@ -466,6 +469,8 @@ def main(argv=None):
     if args.push_sweep:
         best, trials = push_sweep(robot, args.row, duration=args.duration, **kwargs)
         result["max_push_survived_ns"] = best
+        # True when no trial fell (the doubling passed the sweep's limit): a lower bound.
+        result["max_push_is_lower_bound"] = all(t["survived"] for t in trials)
         result["push_direction"] = "+y (lateral, the direction of the shift), on the base"
         result["push_duration_s"] = PUSH_DURATION
         result["push_trials"] = trials
@@ -479,7 +484,8 @@ def main(argv=None):
         f"{result['contact_force_error_max_n']['left']:.3f} N"
     )
     if args.push_sweep:
-        summary += f", push survived {result['max_push_survived_ns']:.3f} N s"
+        bound = " (or more: none fell)" if result["max_push_is_lower_bound"] else ""
+        summary += f", push survived {result['max_push_survived_ns']:.3f} N s{bound}"
     print(summary)
     print(f"wrote {args.json}")
     return 0
