@@ -449,6 +449,8 @@ def main(argv=None):
                         help="find the largest lateral impulse at t = 1 s it survives")
     parser.add_argument("--push", type=float, default=0.0,
                         help="one lateral impulse at t = 1 s (N s)")
+    parser.add_argument("--push-limit", type=float, default=60.0,
+                        help="the sweep's largest impulse (N s, default 60)")
     parser.add_argument("--armature", type=float, default=None,
                         help="joint armature in MuJoCo (kg m^2; default: 0 in the torque "
                         f"rows, {SERVO_ARMATURE} in the position rows)")
@@ -462,12 +464,15 @@ def main(argv=None):
         parser.error(f"--row is 1-7, not {args.row}")
     if not args.duration > 0:
         parser.error("--duration must be > 0")
+    if not args.push_limit > 0:
+        parser.error("--push-limit must be > 0")
     robot = Robot.from_file(args.robot) if args.robot else Robot.humanoid()
     kwargs = dict(armature=args.armature, kp=args.kp, kv=args.kv, contact=args.contact)
     result = run(robot, args.row, duration=args.duration, push_ns=args.push, **kwargs)
     result["robot"] = repr(robot)
     if args.push_sweep:
-        best, trials = push_sweep(robot, args.row, duration=args.duration, **kwargs)
+        best, trials = push_sweep(robot, args.row, duration=args.duration,
+                                  limit=args.push_limit, **kwargs)
         result["max_push_survived_ns"] = best
         # True when no trial fell (the doubling passed the sweep's limit): a lower bound.
         result["max_push_is_lower_bound"] = all(t["survived"] for t in trials)

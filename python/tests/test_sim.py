@@ -58,11 +58,12 @@ def test_the_command_line(tmp_path):
 def test_a_push_sweep_without_a_fall_is_a_lower_bound(tmp_path):
     import json
 
-    # 0.2 s runs: the push (at t = 1 s) never comes, so every trial survives up to the
-    # sweep's limit, and the result says that it is only a lower bound.
+    # 0.05 s runs: the push (at t = 1 s) never comes, so the first trial (0.1 N s) survives
+    # and the next (0.2 N s) is past the limit: the result is only a lower bound.
     out = tmp_path / "sweep.json"
-    assert sim.main(["--row", "6", "--duration", "0.2", "--push-sweep", "--json", str(out)]) == 0
+    args = ["--row", "6", "--duration", "0.05", "--push-sweep", "--push-limit", "0.15"]
+    assert sim.main(args + ["--json", str(out)]) == 0
     data = json.loads(out.read_text())
     assert data["max_push_is_lower_bound"] is True
-    assert all(t["survived"] for t in data["push_trials"])
-    assert data["max_push_survived_ns"] == data["push_trials"][-1]["impulse_ns"]
+    assert [(t["impulse_ns"], t["survived"]) for t in data["push_trials"]] == [(0.1, True)]
+    assert data["max_push_survived_ns"] == 0.1
