@@ -494,7 +494,9 @@ pub fn check_certificate<T: Real>(
         }
     }
     if !(support < 0.0)
-        || -support < precision.scaled(1e-12) * support_abs
+        // Rounding of the terms: 1e-12 of them in f64; in f32 the scaled figure (5e-4) would
+        // exceed the solver's own relative tolerance, which caps it.
+        || -support < precision.scaled(1e-12).min(settings.eps_rel) * support_abs
         || -support <= allowance / SLACK
     {
         return Err(format!(
