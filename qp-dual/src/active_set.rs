@@ -1209,13 +1209,23 @@ impl<T: Real> PrimalTest<T> {
         violation > self.tolerance(side, norm)
     }
 
-    /// `violation` over its tolerance (0 when not violated at all).
+    /// `violation` over its tolerance: 0 when not violated at all; infinite when the test
+    /// cannot be evaluated (a NaN violation, as when `C x` overflows into `inf - inf`, or a
+    /// tolerance that overflowed with `|row| |x|`), which a `max` over the ratios would
+    /// otherwise drop or pass.
     #[inline]
     fn ratio(&self, violation: T, side: T, norm: T) -> T {
+        if violation.is_nan() {
+            return T::INFINITY;
+        }
         if violation <= T::ZERO {
-            T::ZERO
+            return T::ZERO;
+        }
+        let tolerance = self.tolerance(side, norm);
+        if tolerance.is_finite() {
+            violation / tolerance
         } else {
-            violation / self.tolerance(side, norm)
+            T::INFINITY
         }
     }
 }

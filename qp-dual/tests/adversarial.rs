@@ -1075,3 +1075,32 @@ fn subnormal_iterates_do_not_blind_the_primal_test() {
     assert!(solver.solve(&fixed.as_problem()).is_err());
     assert_ne!(solver.solution().status, Status::Optimal);
 }
+
+/// D14 (fuzz/README.md, found by `solve_fixed_f32`): `A x` overflowed f32, and so did the
+/// tolerance `|row| |x|`; `inf / inf` is NaN, which the final check's `max` dropped, and an
+/// equality off by 2.5e50 was called optimal. A test that cannot be evaluated (a NaN
+/// violation or an overflowed tolerance) now fails the check.
+#[test]
+fn a_row_value_that_overflows_to_nan_is_not_optimal() {
+    use qp_dual::{DenseProblem, Status};
+    let mut qp = DenseProblem::<f32>::new(2);
+    qp.p = vec![2.000003e-40, 2.000003e-40, 2.000003e-40, 2.000003e-40];
+    qp.q = vec![1e-20, 1e-12];
+    qp.push_equality(&[-2.875, -1e20], 0.0);
+    qp.push_equality(&[1.4375, 5e19], 0.0);
+    qp.push_equality(&[0.0, 0.0], 0.0);
+    qp.push_inequality(&[0.0, 0.0], f32::NEG_INFINITY, f32::INFINITY);
+    let mut solver = qp.solver();
+    match solver.solve(&qp.as_problem()) {
+        Ok(sol) => {
+            // Then the equalities hold, in f64.
+            let x: Vec<f64> = sol.x.iter().map(|&v| v as f64).collect();
+            for k in 0..2 {
+                let row = &qp.a[2 * k..2 * k + 2];
+                let ax = row[0] as f64 * x[0] + row[1] as f64 * x[1];
+                assert!(ax.abs() <= 1e-5 * (1.0 + 1e20 * x[0].abs().max(x[1].abs())), "{ax:e}");
+            }
+        }
+        Err(e) => assert_ne!(solver.solution().status, Status::Optimal, "{e}"),
+    }
+}
