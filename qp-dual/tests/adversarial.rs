@@ -1098,7 +1098,10 @@ fn a_row_value_that_overflows_to_nan_is_not_optimal() {
             for k in 0..2 {
                 let row = &qp.a[2 * k..2 * k + 2];
                 let ax = row[0] as f64 * x[0] + row[1] as f64 * x[1];
-                assert!(ax.abs() <= 1e-5 * (1.0 + 1e20 * x[0].abs().max(x[1].abs())), "{ax:e}");
+                assert!(
+                    ax.abs() <= 1e-5 * (1.0 + 1e20 * x[0].abs().max(x[1].abs())),
+                    "{ax:e}"
+                );
             }
         }
         Err(e) => assert_ne!(solver.solution().status, Status::Optimal, "{e}"),
