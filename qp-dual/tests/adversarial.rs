@@ -1084,7 +1084,7 @@ fn subnormal_iterates_do_not_blind_the_primal_test() {
 fn a_row_value_that_overflows_to_nan_is_not_optimal() {
     use qp_dual::{DenseProblem, Status};
     let mut qp = DenseProblem::<f32>::new(2);
-    qp.p = vec![2.000003e-40, 2.000003e-40, 2.000003e-40, 2.000003e-40];
+    qp.p = vec![2e-40, 2e-40, 2e-40, 2e-40];
     qp.q = vec![1e-20, 1e-12];
     qp.push_equality(&[-2.875, -1e20], 0.0);
     qp.push_equality(&[1.4375, 5e19], 0.0);
