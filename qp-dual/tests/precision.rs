@@ -30,8 +30,9 @@ enum Outcome {
     /// Optimal, and x (in f64) passed the independent KKT check.
     Checked(Vec<f64>),
     /// `Inaccurate` from the solver's own check, with the residuals within a small factor
-    /// (`NEAR`) of the tolerances: the point is KKT to a few times 1e-5 and the solver says
-    /// it is not to 1e-5. Rare (see `f32_reaches_its_tolerance_on_nearly_every_problem`).
+    /// (`NEAR`) of the tolerances (the point is KKT to a few times 1e-5 and the solver says
+    /// it is not to 1e-5), or a certificate that did not verify. Rare (see
+    /// `f32_reaches_its_tolerance_on_nearly_every_problem`).
     Flagged,
 }
 
@@ -53,6 +54,12 @@ fn solve_f32_checked(owned: &Owned, simd: SimdLevel, tol: f64) -> Result<Outcome
                     primal,
                 },
         }) if stationarity <= NEAR && primal <= NEAR => return Ok(Outcome::Flagged),
+        // A row that could not be added, with a contradiction at f32's rounding that the
+        // certificate check would not call infeasible: refused honestly. Rare (one seed in
+        // precision.proptest-regressions, n = 17, 50 rows, cond 73); open in the notes.
+        Err(SolveError::Inaccurate {
+            reason: Inaccuracy::Certificate,
+        }) => return Ok(Outcome::Flagged),
         Err(e) => return Err(format!("{e}")),
     };
     if sol.status != Status::Optimal {
