@@ -449,13 +449,11 @@ pub fn check_certificate<T: Real>(
     if (largest - 1.0).abs() > precision.scaled(1e-12) {
         return Err(format!("certificate: largest |y| is {largest:e}, not 1"));
     }
-    let mut support = 0.0;
-    let mut support_abs = 0.0;
-    let mut allowance = 0.0;
+    // Each weight with the side it stands for (upper where positive, lower where negative,
+    // b for an equality).
+    let mut terms: Vec<(f64, f64)> = Vec::new();
     for (k, &y) in sol.y_eq.iter().enumerate() {
-        support += prob.b[k] * y;
-        support_abs += (prob.b[k] * y).abs();
-        allowance += y.abs() * (settings.eps_abs + settings.eps_rel * prob.b[k].abs());
+        terms.push((prob.b[k], y));
     }
     let mut side = |what: &str, k: usize, y: f64, lo: f64, hi: f64| -> Result<(), String> {
         let s = if y > 0.0 {
@@ -475,9 +473,7 @@ pub fn check_certificate<T: Real>(
         } else {
             return Ok(());
         };
-        support += s * y;
-        support_abs += (s * y).abs();
-        allowance += y.abs() * (settings.eps_abs + settings.eps_rel * s.abs());
+        terms.push((s, y));
         Ok(())
     };
     for (k, &y) in sol.y_ineq.iter().enumerate() {
@@ -493,6 +489,20 @@ pub fn check_certificate<T: Real>(
             side("bound", j, y, prob.lb[j], prob.ub[j])?;
         }
     }
+    // The sums in units of the largest side: sides near f64::MAX would overflow them
+    // (two sides of 1.8e308 gave |terms| = inf, and a valid certificate was refused).
+    let unit = terms
+        .iter()
+        .filter(|(_, y)| *y != 0.0)
+        .fold(0.0f64, |m, (s, _)| m.max(s.abs()));
+    let unit = if unit > 0.0 { unit } else { 1.0 };
+    let (mut support, mut support_abs, mut allowance) = (0.0, 0.0, 0.0);
+    for &(s, y) in &terms {
+        let s = s / unit;
+        support += s * y;
+        support_abs += (s * y).abs();
+        allowance += y.abs() * (settings.eps_abs / unit + settings.eps_rel * s.abs());
+    }
     if !(support < 0.0)
         // Rounding of the terms: 1e-12 of them in f64; in f32 the scaled figure (5e-4) would
         // exceed the solver's own relative tolerance, which caps it.
@@ -501,7 +511,8 @@ pub fn check_certificate<T: Real>(
     {
         return Err(format!(
             "{ROUNDING_CERTIFICATE}certificate: support value {support:e} is not negative \
-             beyond the tolerance {allowance:e} (terms {support_abs:e})"
+             beyond the tolerance {allowance:e} (terms {support_abs:e}; all in units of \
+             {unit:e})"
         ));
     }
     Ok(())
