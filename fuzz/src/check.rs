@@ -497,7 +497,8 @@ pub fn check_certificate<T: Real>(
         .fold(0.0f64, |m, (s, _)| m.max(s.abs()));
     let unit = if unit > 0.0 { unit } else { 1.0 };
     let (mut support, mut support_abs, mut allowance) = (0.0, 0.0, 0.0);
-    for &(s, y) in &terms {
+    // (Zero weights skipped: a large side over a small unit is inf, and inf * 0 is NaN.)
+    for &(s, y) in terms.iter().filter(|(_, y)| *y != 0.0) {
         let s = s / unit;
         support += s * y;
         support_abs += (s * y).abs();

@@ -1019,8 +1019,13 @@ impl<T: Real> Work<'_, T> {
         let residual = self.k.max_abs(res);
         let scale = self.k.max_abs(abs);
         let (eps_abs, eps_rel) = (T::from_f64(settings.eps_abs), T::from_f64(settings.eps_rel));
-        let stationarity = if residual == T::ZERO {
+        // A sum of absolute terms that overflowed makes the tolerance infinite, and any
+        // residual would pass (D15, found by solve_fixed_f32: terms beyond f32's range, a
+        // residual of 6.6e35 called optimal): then only an exact zero passes.
+        let stationarity = if residual == T::ZERO && self.k.all_finite(res) {
             T::ZERO
+        } else if !self.k.all_finite(abs) {
+            T::INFINITY
         } else {
             residual / (eps_abs + eps_rel * scale)
         };

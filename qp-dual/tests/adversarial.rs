@@ -1107,3 +1107,53 @@ fn a_row_value_that_overflows_to_nan_is_not_optimal() {
         Err(e) => assert_ne!(solver.solution().status, Status::Optimal, "{e}"),
     }
 }
+
+/// D15 (fuzz/README.md, found by `solve_fixed_f32`): the sums of absolute terms of the
+/// stationarity test overflowed f32 (entries up to 1e38), the tolerance with them, and a
+/// residual of 6.6e35 passed as optimal. An overflowed sum now passes only an exact zero.
+/// The data are the fuzzer's, minimized: a semidefinite `P` (the proximal loop), one bound.
+#[test]
+fn a_stationarity_scale_that_overflows_is_not_optimal() {
+    use qp_dual::{DenseProblem, Status};
+    #[rustfmt::skip]
+    let p: [[f64; 12]; 12] = [
+        [1.0, -1.625, -9.999999980506448e+18, 1.0, 0.0, 0.0, 1.0, -9.999999960041972e-12, 1.0, 0.0, 0.0, 0.0],
+        [-1.625, 2.640625, 1.6250000105761931e+19, -1.625, -0.0, -0.0, -1.625, 1.6249999609807553e-11, -1.625, -0.0, -0.0, -0.0],
+        [-9.999999980506448e+18, 1.6250000105761931e+19, 9.999999680285692e+37, -9.999999980506448e+18, -0.0, -0.0, -9.999999980506448e+18, 100000000.0, -9.999999980506448e+18, -0.0, -0.0, -0.0],
+        [1.0, -1.625, -9.999999980506448e+18, 1.0, 0.0, 0.0, 1.0, -9.999999960041972e-12, 1.0, 0.0, 0.0, 0.0],
+        [0.0, -0.0, -0.0, 0.0, 0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, -0.0, -0.0, 0.0, 0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, -1.625, -9.999999980506448e+18, 1.0, 0.0, 0.0, 1.0, -9.999999960041972e-12, 1.0, 0.0, 0.0, 0.0],
+        [-9.999999960041972e-12, 1.6249999609807553e-11, 100000000.0, -9.999999960041972e-12, -0.0, -0.0, -9.999999960041972e-12, 1.000000031374395e-22, -9.999999960041972e-12, -0.0, -0.0, -0.0],
+        [1.0, -1.625, -9.999999980506448e+18, 1.0, 0.0, 0.0, 1.0, -9.999999960041972e-12, 1.0, 0.0, 0.0, 0.0],
+        [0.0, -0.0, -0.0, 0.0, 0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, -0.0, -0.0, 0.0, 0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, -0.0, -0.0, 0.0, 0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 0.0, 0.0]
+    ];
+    let mut qp = DenseProblem::<f32>::new(12);
+    qp.p = p.iter().flatten().map(|&v| v as f32).collect();
+    qp.q = vec![
+        0.125, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, -0.0625, 1.0, 0.0,
+    ];
+    qp.set_bound(2, 1.75, f32::INFINITY);
+    let mut solver = qp.solver();
+    match solver.solve(&qp.as_problem()) {
+        Ok(sol) => {
+            // Then stationarity holds in f64, to f32's tolerance.
+            let x: Vec<f64> = sol.x.iter().map(|&v| v as f64).collect();
+            for i in 0..12 {
+                let mut r = qp.q[i] as f64 + sol.y_bounds[i] as f64;
+                let mut scale = (qp.q[i] as f64).abs();
+                for j in 0..12 {
+                    r += p[i][j] * x[j];
+                    scale += (p[i][j] * x[j]).abs();
+                }
+                assert!(
+                    r.abs() <= 1e-4 * scale.max(1.0),
+                    "row {i}: {r:e} against {scale:e}"
+                );
+            }
+        }
+        Err(e) => assert_ne!(solver.solution().status, Status::Optimal, "{e}"),
+    }
+}
