@@ -597,24 +597,31 @@ pub(crate) mod imp {
         mask: T::M,
     ) {
         let start = f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
-        let row = |k: usize| &rows[k * stride + j0..k * stride + j0 + len];
+        // Row iterators over exactly the rows used and a block proved inside each row
+        // once: the per-row slicing then needs no bounds checks (they were two thirds of
+        // the loop's instructions).
+        assert!(j0 + len <= stride && f.len() * stride <= rows.len());
+        let f = &f[start..];
+        let rows = &rows[start * stride..(start + f.len()) * stride];
         if NV <= 4 {
             let mut other = [T::vzero(s); NV];
-            let mut k = start;
-            while k + 2 <= f.len() {
-                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
-                sub_block::<S, T, NV, FULL>(s, &mut other, f[k + 1], row(k + 1), mask);
-                k += 2;
+            let mut pairs = rows.chunks_exact(2 * stride);
+            let mut factors = f.chunks_exact(2);
+            for (pair, fk) in (&mut pairs).zip(&mut factors) {
+                let (r0, r1) = pair.split_at(stride);
+                sub_block::<S, T, NV, FULL>(s, acc, fk[0], &r0[j0..j0 + len], mask);
+                sub_block::<S, T, NV, FULL>(s, &mut other, fk[1], &r1[j0..j0 + len], mask);
             }
-            if k < f.len() {
-                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
+            if let [fk] = factors.remainder() {
+                let r0 = pairs.remainder();
+                sub_block::<S, T, NV, FULL>(s, acc, *fk, &r0[j0..j0 + len], mask);
             }
             for (a, o) in acc.iter_mut().zip(other) {
                 *a = T::vadd(s, *a, o);
             }
         } else {
-            for k in start..f.len() {
-                sub_block::<S, T, NV, FULL>(s, acc, f[k], row(k), mask);
+            for (row, &fk) in rows.chunks_exact(stride).zip(f) {
+                sub_block::<S, T, NV, FULL>(s, acc, fk, &row[j0..j0 + len], mask);
             }
         }
     }
@@ -634,7 +641,6 @@ pub(crate) mod imp {
         len: usize,
         mask: T::M,
     ) {
-        let w = T::WIDTH;
         let first = |f: &[T]| f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
         let start = first(f0).min(first(f1));
         for k in start..f0.len() {
@@ -649,7 +655,6 @@ pub(crate) mod imp {
                 acc1[t] = T::vneg_mul_add(s, b, x[t], acc1[t]);
             }
         }
-        let _ = w;
     }
 
     /// One block of row `i` of the Cholesky factor: `U[i][j0..j0+len] = P[i][..] -
@@ -987,6 +992,8 @@ pub(crate) mod imp {
         len: usize,
         mask: T::M,
     ) -> [V<S, T>; NV] {
+        // The block checked once, so that slicing each row needs no bounds check.
+        assert!(j0 + len <= m);
         let mut even = [T::vzero(s); NV];
         let mut odd = [T::vzero(s); NV];
         let rows = b[first * m..(first + v.len()) * m].chunks_exact(m);
@@ -996,6 +1003,7 @@ pub(crate) mod imp {
             sub_block::<S, T, NV, FULL>(s, &mut odd, -v1, &r1[j0..j0 + len], mask);
         }
         if v.len() % 2 == 1 {
+            // (the loop above consumed the last row in its failed match)
             let k = first + v.len() - 1;
             let vk = v[v.len() - 1];
             sub_block::<S, T, NV, FULL>(s, &mut even, -vk, &b[k * m + j0..k * m + j0 + len], mask);
@@ -1007,9 +1015,10 @@ pub(crate) mod imp {
     }
 
     /// Applies the reflector `H = I - tau v v'` (rows `first..first + v.len()`) to the columns
-    /// `j0..j0 + len` of the row-major `b`: `w = v' B`, then `B -= tau v w'`; and writes the
-    /// columns' sums of squares over rows `first + 1..` (after the update) into `tails`, the
-    /// next step's dependency test.
+    /// `j0..j0 + len` of the row-major `b`: `w = v' B`, then `B -= tau v w'`. (The next
+    /// column's length below the pivot is taken from its copy in `next`, not accumulated
+    /// here: a running sum of squares over the rows was one serial FMA chain per vector,
+    /// and it bounded the loop.)
     #[inline(always)]
     fn reflect_columns<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
         s: S,
@@ -1020,7 +1029,6 @@ pub(crate) mod imp {
         tau: T,
         j0: usize,
         len: usize,
-        tails: &mut [T],
         mut next: Option<(usize, &mut [T])>,
     ) {
         let w = T::WIDTH;
@@ -1043,7 +1051,7 @@ pub(crate) mod imp {
             }
             _ => None,
         };
-        let mut squares = [T::vzero(s); NV];
+        assert!(j0 + len <= m);
         let rows = b[first * m..(first + v.len()) * m].chunks_exact_mut(m);
         for (k, (row, &vk)) in rows.zip(v).enumerate() {
             let row = &mut row[j0..j0 + len];
@@ -1056,13 +1064,7 @@ pub(crate) mod imp {
                 *a = T::vneg_mul_add(s, f, x, *a);
             }
             store_block::<S, T, NV, FULL>(s, row, mask, &acc);
-            if k > 0 {
-                for (q, a) in squares.iter_mut().zip(acc) {
-                    *q = T::vmul_add(s, a, a, *q);
-                }
-            }
         }
-        store_block::<S, T, NV, FULL>(s, &mut tails[j0..j0 + len], mask, &squares);
     }
 
     /// `out[c] = sum_i B[i][c]^2` over rows `from..to` of the row-major `b` (stride `m`), all
@@ -1097,6 +1099,7 @@ pub(crate) mod imp {
     ) {
         let w = T::WIDTH;
         let mask = T::vmask(s, len - (NV - 1) * w);
+        assert!(j0 + len <= m);
         let mut squares = [T::vzero(s); NV];
         for row in b[from * m..to * m].chunks_exact(m) {
             let x = load_block::<S, T, NV, FULL>(s, &row[j0..j0 + len], mask);
@@ -1116,6 +1119,14 @@ pub(crate) mod imp {
             *v = b[at];
             at += m;
         }
+    }
+
+    /// `sum_i B[i][c]^2` over rows `from..to` of column `c` of the row-major `b` (stride `m`).
+    #[inline(always)]
+    fn column_sum_squares<T: Scalar>(b: &[T], m: usize, c: usize, from: usize, to: usize) -> T {
+        b[from * m..to * m]
+            .chunks_exact(m)
+            .fold(T::ZERO, |acc, row| acc + row[c] * row[c])
     }
 
     /// The square root of a sum of squares when it is a normal number; else the column's
@@ -1148,14 +1159,13 @@ pub(crate) mod imp {
         v: &[T],
         tau: T,
         from: usize,
-        tails: &mut [T],
         mut next: Option<(usize, &mut [T])>,
     ) {
         for (nv, j0, len) in blocks::<S, T, FULL>(from, m) {
             let here = next.as_mut().map(|(c, out)| (*c, &mut **out));
             by_width!(
                 nv,
-                reflect_columns::<S, T, FULL>(s, b, m, first, v, tau, j0, len, tails, here)
+                reflect_columns::<S, T, FULL>(s, b, m, first, v, tau, j0, len, here)
             );
         }
     }
@@ -1287,7 +1297,7 @@ pub(crate) mod imp {
             }
         }
         // The columns' lengths, for the dependency test; `tails` holds the sums of squares
-        // of the rows below the next pivot (kept up to date by the reflectors).
+        // of the rows from `q` on, until this batch's first reflector changes them.
         let tails = &mut tails[..sb];
         column_squares::<S, T, FULL>(s, b, sb, 0, n, tails);
         let lengths = &mut norms[..m];
@@ -1300,7 +1310,7 @@ pub(crate) mod imp {
                 let col = &mut r[k * n..k * n + n];
                 let head = col[k];
                 col[k] = T::ONE;
-                reflect_all_columns::<S, T, FULL>(s, b, sb, k, &col[k..n], tau[k], 0, tails, None);
+                reflect_all_columns::<S, T, FULL>(s, b, sb, k, &col[k..n], tau[k], 0, None);
                 col[k] = head;
             }
             column_squares::<S, T, FULL>(s, b, sb, q, n, tails);
@@ -1309,11 +1319,22 @@ pub(crate) mod imp {
         // that is kept becomes column q of R (R[0..q][q] above, beta at q, the reflector's
         // vector below), and its reflector goes onto the batch's later columns.
         let mut prepared: Option<usize> = None;
+        let mut reflected = false;
         for c in 0..m {
             if q >= n {
                 break;
             }
-            let tail = checked_root(tails[c], b, sb, c, q, n);
+            // The column's length from the pivot row down: from its copy in column q of R
+            // when the last reflector's pass wrote it there (contiguous), else from `b`.
+            let squares = if prepared == Some(c) {
+                let below = &r[q * n + q..q * n + n];
+                dot(s, below, below)
+            } else if reflected {
+                column_sum_squares(b, sb, c, q, n)
+            } else {
+                tails[c]
+            };
+            let tail = checked_root(squares, b, sb, c, q, n);
             if !(tail > dependency * lengths[c]) {
                 continue;
             }
@@ -1337,18 +1358,9 @@ pub(crate) mod imp {
                 } else {
                     None
                 };
-                reflect_all_columns::<S, T, FULL>(
-                    s,
-                    b,
-                    sb,
-                    q,
-                    &col[q..n],
-                    tau[q],
-                    c + 1,
-                    tails,
-                    next,
-                );
+                reflect_all_columns::<S, T, FULL>(s, b, sb, q, &col[q..n], tau[q], c + 1, next);
                 col[q] = beta;
+                reflected = true;
             }
             accepted[c] = true;
             q += 1;
