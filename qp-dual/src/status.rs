@@ -461,7 +461,9 @@ impl core::error::Error for SolveError {
 ///   only violated sides, and the final check holds every row, and every active row's side
 ///   (complementarity), to the same test.
 /// - stationarity holds when `|Px + q + A'y_eq + C'y_ineq + y_bounds|_inf <= eps_abs +
-///   eps_rel s`, `s` the largest sum of absolute values of the terms of one component.
+///   eps_rel s`, `s` the largest sum of absolute values of the terms of one component (if
+///   such a sum overflows the precision, only a residual of exactly 0 holds: the answer is
+///   otherwise `Inaccurate`, since the test cannot be evaluated).
 /// - infeasibility and unboundedness are claimed only when their certificates verify at
 ///   the same tolerances (see [`SolveError::Infeasible`], [`SolveError::Unbounded`]).
 ///
