@@ -896,7 +896,14 @@ impl<T: Real> Work<'_, T> {
         self.put_multiplier(p, sign * inv);
         for k in 0..self.state.n_active {
             let c = self.active[k];
-            self.put_multiplier(c, -sign * self.dual_step[k] * inv);
+            let mut weight = -sign * self.dual_step[k] * inv;
+            // An active inequality's weight is >= 0; `step_length` judged a positive
+            // `dual_step` of rounding size to be zero, so the weight is zero too (left as it
+            // is, it would be a weight on the opposite side, which may be absent: D16).
+            if !matches!(c, Constraint::Equality(_)) && weight < T::ZERO {
+                weight = T::ZERO;
+            }
+            self.put_multiplier(c, weight);
         }
         if self.certificate_holds(prob, settings) {
             SolveError::Infeasible { row: p }
@@ -924,18 +931,28 @@ impl<T: Real> Work<'_, T> {
             .gemv_t_abs(prob.c, n, &self.y_ineq[..prob.mi()], res, abs);
         let mut support = T::ZERO;
         let mut allowance = T::ZERO;
-        let mut side_term = |side: T, y: T| {
+        // A weight on an absent side of a row or bound (beyond `INFINITY_BOUND`) stands for an
+        // infinite support value: no certificate.
+        let mut on_absent_side = false;
+        let mut side_term = |side: T, y: T, one_sided: bool| {
             if y != T::ZERO {
+                if one_sided {
+                    on_absent_side |= if y > T::ZERO {
+                        !has_upper(side)
+                    } else {
+                        !has_lower(side)
+                    };
+                }
                 support += side * y;
                 allowance += y.abs() * (eps_abs + eps_rel * side.abs());
             }
         };
         for k in 0..prob.me() {
-            side_term(prob.b[k], self.y_eq[k]);
+            side_term(prob.b[k], self.y_eq[k], false);
         }
         for k in 0..prob.mi() {
             let y = self.y_ineq[k];
-            side_term(if y > T::ZERO { prob.u[k] } else { prob.l[k] }, y);
+            side_term(if y > T::ZERO { prob.u[k] } else { prob.l[k] }, y, true);
         }
         for j in 0..n {
             let y = self.y_bounds[j];
@@ -946,11 +963,12 @@ impl<T: Real> Work<'_, T> {
             } else {
                 prob.lower_bound(j)
             };
-            side_term(side, y);
+            side_term(side, y, true);
         }
         let residual = self.k.max_abs(res);
         let scale = self.k.max_abs(abs);
-        self.k.all_finite(res)
+        !on_absent_side
+            && self.k.all_finite(res)
             && support.is_finite()
             && residual <= eps_rel * scale
             && support < -allowance

@@ -1157,3 +1157,50 @@ fn a_stationarity_scale_that_overflows_is_not_optimal() {
         Err(e) => assert_ne!(solver.solution().status, Status::Optimal, "{e}"),
     }
 }
+
+/// D16 (fuzz/README.md, found by `solve_dyn` in a long run): with data at 1e150 and a
+/// workspace 3 larger than the problem, the certificate's weight on the active lower bound of
+/// variable 2 came out `+2.9e-17` (rounding, of the wrong sign), a weight on its absent upper
+/// side `1e20`, and Infeasible was claimed with it. Wrong-signed weights of active
+/// inequalities are now zero, and a weight on an absent side never verifies.
+#[test]
+fn a_certificate_never_weighs_an_absent_side() {
+    use qp_dual::Problem;
+    #[rustfmt::skip]
+    let p = [
+        7.89064340482185e+150, -1.4064240482185096e+149, 0.0, -6.75e+150,
+        -1.4064240482185096e+149, 8.351848295338367e+150, 6.6875e+150, -5.237048905165179e+149,
+        0.0, 6.6875e+150, 7.687500999999999e+150, -1e-11,
+        -6.75e+150, -5.237048905165179e+149, -1e-11, 8.273705890516518e+150,
+    ];
+    let q = [1e+150, 3.3125e+150, 3.3125e+150, 3.3125e+150];
+    #[rustfmt::skip]
+    let a = [
+        -1.0, 0.0, 0.0, 0.0,
+        7.375e+150, 7.375e+150, -7.375e+150, 0.0,
+        0.0, 0.0, 0.0, 0.0,
+    ];
+    let b = [7.5e+150, 5.439062499999999e+301, 0.0];
+    let (lb, ub) = ([0.0; 4], [1e20; 4]);
+    let prob = Problem {
+        n: 4,
+        p: &p,
+        q: &q,
+        a: &a,
+        b: &b,
+        lb: &lb,
+        ub: &ub,
+        ..Problem::EMPTY
+    };
+    for extra in [0, 3] {
+        let mut solver = DynSolver::new(4 + extra, 3 + extra, extra);
+        match solver.solve(&prob) {
+            Ok(sol) => check_kkt(&prob, &sol, 1e-6).unwrap(),
+            Err(SolveError::Infeasible { .. }) => check_certificate(&prob, &solver.solution())
+                .unwrap_or_else(|e| {
+                    panic!("workspace +{extra}: {e}");
+                }),
+            Err(e) => eprintln!("workspace +{extra}: {e}"),
+        }
+    }
+}
