@@ -888,22 +888,30 @@ impl<T: Real> Work<'_, T> {
             }
             _ => T::ONE,
         };
+        // GI weights `-dual_step` on the active rows. An active inequality's weight is >= 0;
+        // `step_length` judged a positive `dual_step` of rounding size to be zero, so its
+        // weight is zero too (left as it is, it would be a weight on the opposite side,
+        // which may be absent: D16). Then all are scaled to a largest entry of 1, `p`'s
+        // included.
+        let n_active = self.state.n_active;
+        let weight = |dual_step: T, c: Constraint| {
+            let w = -sign * dual_step;
+            if !matches!(c, Constraint::Equality(_)) && w < T::ZERO {
+                T::ZERO
+            } else {
+                w
+            }
+        };
         let mut largest = T::ONE;
-        for k in 0..self.state.n_active {
-            largest = largest.max(self.dual_step[k].abs());
+        for k in 0..n_active {
+            largest = largest.max(weight(self.dual_step[k], self.active[k]).abs());
         }
         let inv = T::ONE / largest;
         self.put_multiplier(p, sign * inv);
-        for k in 0..self.state.n_active {
+        for k in 0..n_active {
             let c = self.active[k];
-            let mut weight = -sign * self.dual_step[k] * inv;
-            // An active inequality's weight is >= 0; `step_length` judged a positive
-            // `dual_step` of rounding size to be zero, so the weight is zero too (left as it
-            // is, it would be a weight on the opposite side, which may be absent: D16).
-            if !matches!(c, Constraint::Equality(_)) && weight < T::ZERO {
-                weight = T::ZERO;
-            }
-            self.put_multiplier(c, weight);
+            let w = weight(self.dual_step[k], c);
+            self.put_multiplier(c, w * inv);
         }
         if self.certificate_holds(prob, settings) {
             SolveError::Infeasible { row: p }

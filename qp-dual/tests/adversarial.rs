@@ -1204,3 +1204,69 @@ fn a_certificate_never_weighs_an_absent_side() {
         }
     }
 }
+
+/// After D16's fix (found by `solve_fixed_f32` in a long run): the largest weight of a
+/// certificate was a wrong-signed one, on a row of norm 2e-20, and zeroing it left the
+/// largest entry at 5e-4 instead of 1. The weights are now scaled after the zeroing.
+#[test]
+fn a_certificate_is_scaled_after_its_wrong_signed_weights_are_zeroed() {
+    use qp_dual::Problem;
+    const NONE: f32 = f32::INFINITY;
+    let big = 9999999827968.0f32;
+    #[rustfmt::skip]
+    let p = [big, 0.0, -big, 0.0, 0.0, 0.0, -big, 0.0, big];
+    let q = [
+        9.99999993922529e-9,
+        9.99999993922529e-9,
+        9.999999682655225e-20,
+    ];
+    let a = [
+        -9.99999993922529e-9,
+        9.999999682655225e-21,
+        9.999999682655225e-21,
+    ];
+    let b = [-1.0000000200408773e+20];
+    let c = [9.999999682655225e-21f32; 6];
+    let (l, u) = ([-NONE; 2], [2.999999889142609e-28; 2]);
+    let (lb, ub) = ([-NONE; 3], [9.99999993922529e-9; 3]);
+    let prob = Problem {
+        n: 3,
+        p: &p,
+        q: &q,
+        a: &a,
+        b: &b,
+        c: &c,
+        l: &l,
+        u: &u,
+        lb: &lb,
+        ub: &ub,
+    };
+    let list = [Constraint::IneqUpper(1); 7];
+    let warm = WarmStart {
+        reuse_factorization: false,
+        active_set: InitialActiveSet::Given(&list),
+    };
+    let mut solver = DynSolver::<f32>::with_capacity(3, 1, 2);
+    for start in [WarmStart::default(), warm] {
+        if let Err(SolveError::Infeasible { .. }) = solver.solve_warm(&prob, &start) {
+            let sol = solver.solution();
+            let all = sol.y_eq.iter().chain(sol.y_ineq).chain(sol.y_bounds);
+            let largest = all.fold(0.0f32, |m, v| m.max(v.abs()));
+            assert_eq!(
+                largest, 1.0,
+                "{:?} {:?} {:?}",
+                sol.y_eq, sol.y_ineq, sol.y_bounds
+            );
+            for (j, &y) in sol.y_bounds.iter().enumerate() {
+                assert!(
+                    y <= 0.0 || ub[j] < 1e20,
+                    "weight {y} on an absent upper bound"
+                );
+                assert!(
+                    y >= 0.0 || lb[j] > -1e20,
+                    "weight {y} on an absent lower bound"
+                );
+            }
+        }
+    }
+}
