@@ -1029,7 +1029,7 @@ pub(crate) mod imp {
         tau: T,
         j0: usize,
         len: usize,
-        mut next: Option<(usize, &mut [T])>,
+        next: Option<(usize, &mut [T])>,
     ) {
         let w = T::WIDTH;
         let mask = T::vmask(s, len - (NV - 1) * w);
@@ -1053,18 +1053,42 @@ pub(crate) mod imp {
         };
         assert!(j0 + len <= m);
         let rows = b[first * m..(first + v.len()) * m].chunks_exact_mut(m);
-        for (k, (row, &vk)) in rows.zip(v).enumerate() {
-            let row = &mut row[j0..j0 + len];
-            if let (Some(lane), Some((_, out))) = (next_lane, next.as_mut()) {
-                out[first + k] = row[lane] - vk * t_next;
+        // Two plain loops rather than one with the `next` test inside: the optional state
+        // in the loop kept its iterators on the stack (40 instructions a row for 13 of work).
+        match (next_lane, next) {
+            (Some(lane), Some((_, out))) => {
+                assert!(lane < len);
+                let out = &mut out[first..first + v.len()];
+                for ((row, &vk), o) in rows.zip(v).zip(out) {
+                    let row = &mut row[j0..j0 + len];
+                    *o = row[lane] - vk * t_next;
+                    sub_scaled::<S, T, NV, FULL>(s, row, vk, &wt, mask);
+                }
             }
-            let mut acc = load_block::<S, T, NV, FULL>(s, row, mask);
-            let f = T::vsplat(s, vk);
-            for (a, x) in acc.iter_mut().zip(wt) {
-                *a = T::vneg_mul_add(s, f, x, *a);
+            _ => {
+                for (row, &vk) in rows.zip(v) {
+                    sub_scaled::<S, T, NV, FULL>(s, &mut row[j0..j0 + len], vk, &wt, mask);
+                }
             }
-            store_block::<S, T, NV, FULL>(s, row, mask, &acc);
         }
+    }
+
+    /// `row -= f x` for a block `x` held in registers. (A function, not a closure: a closure
+    /// is compiled without the caller's target features, and its intrinsics are not inlined.)
+    #[inline(always)]
+    fn sub_scaled<S: Copy, T: Lanes<S>, const NV: usize, const FULL: bool>(
+        s: S,
+        row: &mut [T],
+        f: T,
+        x: &[V<S, T>; NV],
+        mask: T::M,
+    ) {
+        let mut acc = load_block::<S, T, NV, FULL>(s, row, mask);
+        let fv = T::vsplat(s, f);
+        for (a, xv) in acc.iter_mut().zip(x) {
+            *a = T::vneg_mul_add(s, fv, *xv, *a);
+        }
+        store_block::<S, T, NV, FULL>(s, row, mask, &acc);
     }
 
     /// `out[c] = sum_i B[i][c]^2` over rows `from..to` of the row-major `b` (stride `m`), all
