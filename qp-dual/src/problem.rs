@@ -141,7 +141,7 @@ impl<T: Real> Problem<'_, T> {
     pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
         let n = self.n;
         self.check_lengths()?;
-        if check_hessian {
+        if check_hessian && !hessian_fast_check(n, self.p) {
             check_finite(Field::P, self.p)?;
             check_symmetric(n, self.p)?;
         }
@@ -190,6 +190,54 @@ fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
     }
 }
 
+/// Whether `P` is finite and symmetric to the tolerance of [`check_symmetric`], in one pass
+/// that reads every entry once (4 x 4 blocks below the diagonal with their mirror images
+/// above it, row by row, so that no load is strided). `false` means "not shown here": the
+/// two exact checks then find and name the offending entry.
+fn hessian_fast_check<T: Real>(n: usize, p: &[T]) -> bool {
+    // The largest entry and the sum of squared differences of mirrored entries: a NaN or
+    // an infinity anywhere makes the sum NaN or infinite (the diagonal included, where
+    // `a - a` is NaN for them), so the test below fails for it.
+    let mut big = [T::ZERO; 4];
+    let mut acc = [T::ZERO; 4];
+    let mut pair = |a: T, b: T, k: usize| {
+        let d = a - b;
+        acc[k] += d * d;
+        let m = if a.abs() > b.abs() { a.abs() } else { b.abs() };
+        big[k] = if m > big[k] { m } else { big[k] };
+    };
+    let nb = n / 4 * 4;
+    for i0 in (0..nb).step_by(4) {
+        for j0 in (0..=i0).step_by(4) {
+            // Rows i0.. of the block below, rows j0.. of its mirror above.
+            let lower: [&[T]; 4] = core::array::from_fn(|r| &p[(i0 + r) * n + j0..][..4]);
+            let upper: [&[T]; 4] = core::array::from_fn(|c| &p[(j0 + c) * n + i0..][..4]);
+            for r in 0..4 {
+                for c in 0..4 {
+                    pair(lower[r][c], upper[c][r], c);
+                }
+            }
+        }
+    }
+    for i in nb..n {
+        for j in 0..=i {
+            pair(p[i * n + j], p[j * n + i], j % 4);
+        }
+    }
+    let scale = big[0].max(big[1]).max(big[2].max(big[3]));
+    let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    let tol = symmetry_tolerance(scale);
+    // Only while tol^2 neither underflows nor overflows: else the squares can hide a
+    // difference (1e-300 squares to 0, 1e300 to inf = tol^2).
+    let tol2 = tol * tol;
+    scale.is_finite() && tol2.is_finite() && tol2 >= T::MIN_POSITIVE && sum <= tol2
+}
+
+/// The largest difference allowed between `P_ij` and `P_ji`, for a largest entry `scale`.
+fn symmetry_tolerance<T: Real>(scale: T) -> T {
+    T::from_f64(SYMMETRY_TOLERANCE).max(T::from_f64(1e3) * T::EPSILON) * scale
+}
+
 fn check_symmetric<T: Real>(n: usize, p: &[T]) -> Result<(), InputError> {
     // Relative to the largest entry; one branch-free pass, then a search only if something
     // is off. `p` is finite here, so a plain comparison is a max (four of them at a time:
@@ -207,7 +255,7 @@ fn check_symmetric<T: Real>(n: usize, p: &[T]) -> Result<(), InputError> {
         big[0] = big[0].max(v.abs());
     }
     let scale = big[0].max(big[1]).max(big[2].max(big[3]));
-    let tol = T::from_f64(SYMMETRY_TOLERANCE).max(T::from_f64(1e3) * T::EPSILON) * scale;
+    let tol = symmetry_tolerance(scale);
     // Fast path: the sum of squared differences bounds the largest one.
     // Four independent sums: one running sum would wait on every add's latency.
     let mut acc = [T::ZERO; 4];
@@ -291,4 +339,54 @@ pub(crate) fn has_lower<T: Scalar>(v: T) -> bool {
 #[inline]
 pub(crate) fn has_upper<T: Scalar>(v: T) -> bool {
     v < T::from_f64(INFINITY_BOUND)
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::vec;
+    use std::vec::Vec;
+
+    /// A symmetric `n x n` matrix with entries of both signs and several magnitudes.
+    fn symmetric(n: usize) -> Vec<f64> {
+        let mut p = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let v = ((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.25 * j as f64;
+                p[i * n + j] = v;
+                p[j * n + i] = v;
+            }
+        }
+        p
+    }
+
+    /// The one-pass check agrees with the exact ones on every size around the 4 x 4
+    /// blocks: a symmetric matrix passes, and one entry off by 1e-6 of the largest, a NaN
+    /// or an infinity at any position fails.
+    #[test]
+    fn the_one_pass_hessian_check_sees_every_entry() {
+        for n in 1..=13 {
+            let p = symmetric(n);
+            assert!(hessian_fast_check(n, &p), "n = {n}");
+            assert!(check_symmetric(n, &p).is_ok());
+            let big = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for k in 0..n * n {
+                let (i, j) = (k / n, k % n);
+                for bad in [f64::NAN, f64::INFINITY, p[k] + 1e-6 * big] {
+                    if i == j && bad.is_finite() {
+                        continue; // a changed diagonal entry is still symmetric
+                    }
+                    let mut q = p.clone();
+                    q[k] = bad;
+                    assert!(
+                        !hessian_fast_check(n, &q),
+                        "n = {n}, entry ({i}, {j}) = {bad}"
+                    );
+                    let exact = check_finite(Field::P, &q).and_then(|_| check_symmetric(n, &q));
+                    assert!(exact.is_err(), "n = {n}, entry ({i}, {j}) = {bad}");
+                }
+            }
+        }
+    }
 }

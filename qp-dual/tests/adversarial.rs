@@ -1207,28 +1207,21 @@ fn a_certificate_never_weighs_an_absent_side() {
 
 /// After D16's fix (found by `solve_fixed_f32` in a long run): the largest weight of a
 /// certificate was a wrong-signed one, on a row of norm 2e-20, and zeroing it left the
-/// largest entry at 5e-4 instead of 1. The weights are now scaled after the zeroing.
+/// largest entry at 5e-4 instead of 1. The weights are now scaled after the zeroing. (The
+/// fuzzer's f32 data, written as the shortest literals of the same f32 values.)
 #[test]
 fn a_certificate_is_scaled_after_its_wrong_signed_weights_are_zeroed() {
     use qp_dual::Problem;
     const NONE: f32 = f32::INFINITY;
-    let big = 9999999827968.0f32;
+    let big = 1e13f32;
     #[rustfmt::skip]
     let p = [big, 0.0, -big, 0.0, 0.0, 0.0, -big, 0.0, big];
-    let q = [
-        9.99999993922529e-9,
-        9.99999993922529e-9,
-        9.999999682655225e-20,
-    ];
-    let a = [
-        -9.99999993922529e-9,
-        9.999999682655225e-21,
-        9.999999682655225e-21,
-    ];
-    let b = [-1.0000000200408773e+20];
-    let c = [9.999999682655225e-21f32; 6];
-    let (l, u) = ([-NONE; 2], [2.999999889142609e-28; 2]);
-    let (lb, ub) = ([-NONE; 3], [9.99999993922529e-9; 3]);
+    let q = [1e-8, 1e-8, 1e-19];
+    let a = [-1e-8, 1e-20, 1e-20];
+    let b = [-1e20];
+    let c = [1e-20f32; 6];
+    let (l, u) = ([-NONE; 2], [3e-28; 2]);
+    let (lb, ub) = ([-NONE; 3], [1e-8; 3]);
     let prob = Problem {
         n: 3,
         p: &p,
