@@ -633,8 +633,8 @@ impl<T: Real> Work<'_, T> {
         let col = q - n_eq;
         self.tmp[..n_eq].fill(T::ZERO);
         self.tmp[n_eq..n].copy_from_slice(&self.j[col * nr..col * nr + nr]);
-        self.k
-            .apply_reflectors_back(self.r, n, self.tau, n_eq, self.tmp);
+        let y = &self.j[nr * nr..];
+        self.k.apply_reflectors_back(y, n, self.tau, n_eq, self.tmp);
         self.k.backward_solve(self.chol, n, self.tmp);
     }
 
@@ -740,7 +740,8 @@ impl<T: Real> Work<'_, T> {
         // g = J' q, into d: U^-T, then Q', then J_r' on the reduced part (via tmp).
         self.d[..n].copy_from_slice(&prob.q[..n]);
         self.k.forward_solve(self.chol, n, self.d, 0);
-        self.k.apply_reflectors(self.r, n, self.tau, n_eq, self.d);
+        self.k
+            .apply_reflectors(&self.j[nr * nr..], n, self.tau, n_eq, self.d);
         if self.state.j_formed {
             self.tmp[..nr].copy_from_slice(&self.d[n_eq..n]);
             self.k.gemv(
@@ -775,7 +776,7 @@ impl<T: Real> Work<'_, T> {
             self.tmp[n_eq..n].copy_from_slice(&self.x[..nr]);
         }
         self.k
-            .apply_reflectors_back(self.r, n, self.tau, n_eq, self.tmp);
+            .apply_reflectors_back(&self.j[nr * nr..], n, self.tau, n_eq, self.tmp);
         self.k.backward_solve(self.chol, n, self.tmp);
         self.x[..n].copy_from_slice(&self.tmp[..n]);
     }
@@ -814,6 +815,25 @@ impl<T: Real> Work<'_, T> {
         self.state.n_active = q;
         self.state.n_eq = q;
         self.state.j_formed = false;
+        self.build_reflectors();
+    }
+
+    /// The equality reflectors as whole rows, for [`Kernels::apply_reflectors`]: row `k` is
+    /// `(0, .., 0, 1, w_k)` with `w_k` from below the diagonal of column `k` of R. They live
+    /// in `j` after `J_r` (`nr^2 + n_eq n <= n^2` since `n_eq <= n`), which is free once the
+    /// equality QR has used `j` as its scratch.
+    fn build_reflectors(&mut self) {
+        let n = self.n;
+        let (n_eq, nr) = (self.state.n_eq, self.nr());
+        if n_eq == 0 {
+            return;
+        }
+        let y = &mut self.j[nr * nr..nr * nr + n_eq * n];
+        for (k, row) in y.chunks_exact_mut(n).enumerate() {
+            row[..k].fill(T::ZERO);
+            row[k] = T::ONE;
+            row[k + 1..].copy_from_slice(&self.r[k * n + k + 1..k * n + n]);
+        }
     }
 
     /// `J_r = I`, once an inequality first needs it.
@@ -1157,7 +1177,8 @@ impl<T: Real> Work<'_, T> {
             _ => unreachable!(),
         };
         self.k.forward_solve(self.chol, n, self.d, start);
-        self.k.apply_reflectors(self.r, n, self.tau, n_eq, self.d);
+        self.k
+            .apply_reflectors(&self.j[nr * nr..], n, self.tau, n_eq, self.d);
         if self.state.j_formed && nr > 0 {
             self.tmp[..nr].copy_from_slice(&self.d[n_eq..n]);
             self.k.gemv(

@@ -147,11 +147,12 @@ kernels! {
         norms: &'a mut [T],
         tails: &'a mut [T],
     ) -> usize;
-    /// `v <- Q' v` for the first `count` reflectors (`H_{count-1} ... H_0 v`).
-    fn apply_reflectors<'a>(r: &'a [T], n: usize, tau: &'a [T], count: usize, v: &'a mut [T]) -> ();
+    /// `v <- Q' v` for the first `count` reflectors (`H_{count-1} ... H_0 v`), the rows of
+    /// `y` (stride `n`; row `k` is `(0, .., 0, 1, w_k)`: `Work::build_reflectors`).
+    fn apply_reflectors<'a>(y: &'a [T], n: usize, tau: &'a [T], count: usize, v: &'a mut [T]) -> ();
     /// `v <- Q v` for the first `count` reflectors (`H_0 ... H_{count-1} v`).
     fn apply_reflectors_back<'a>(
-        r: &'a [T],
+        y: &'a [T],
         n: usize,
         tau: &'a [T],
         count: usize,
@@ -1408,8 +1409,8 @@ pub(crate) mod imp {
         tau
     }
 
-    /// Applies reflector `k` (the column `col` of `r`, whose entries below the diagonal are
-    /// the vector) to `y[k..n]`.
+    /// Applies reflector `k` (`col`, whose entries after `k` are its vector `w`; the 1 at `k`
+    /// is implied) to `y[k..n]`.
     #[inline(always)]
     fn reflect<S: Copy, T: Scalar + Lanes<S>>(s: S, col: &[T], tau: T, k: usize, y: &mut [T]) {
         let n = col.len();
@@ -1420,32 +1421,100 @@ pub(crate) mod imp {
         axpy(s, -t, w, tail);
     }
 
+    /// The most vectors a whole `v` is held in by [`reflect_in_registers`].
+    const REGISTER_VECTORS: usize = 10;
+
+    /// `count` reflectors applied to `v` (forward, or in reverse order for `Q v`). The
+    /// reflectors are the rows of `y` (stride `n`): row `k` is `(0, .., 0, 1, w_k)` with
+    /// the 1 at `k`. When `v` fits in [`REGISTER_VECTORS`] vectors it is held in registers
+    /// through all of them: one reflector after another through memory, each with a partial
+    /// vector at its start and end, was a store-to-load round trip per reflector.
+    #[inline(always)]
+    fn apply_all_reflectors<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        y: &[T],
+        n: usize,
+        tau: &[T],
+        count: usize,
+        v: &mut [T],
+        reverse: bool,
+    ) {
+        if count == 0 {
+            return;
+        }
+        macro_rules! in_registers {
+            ($($nv:literal)*) => {
+                match n.div_ceil(T::WIDTH) {
+                    $($nv => return reflect_in_registers::<S, T, $nv>(s, y, n, tau, count, v, reverse),)*
+                    _ => {}
+                }
+            };
+        }
+        in_registers!(1 2 3 4 5 6 7 8 9 10);
+        for i in 0..count {
+            let k = if reverse { count - 1 - i } else { i };
+            reflect(s, &y[k * n..k * n + n], tau[k], k, v);
+        }
+    }
+
+    /// [`apply_all_reflectors`] with `v` in `NV` vectors (its last one masked), each
+    /// reflector applied over the whole length (its leading zeros included).
+    #[inline(always)]
+    fn reflect_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        y: &[T],
+        n: usize,
+        tau: &[T],
+        count: usize,
+        v: &mut [T],
+        reverse: bool,
+    ) {
+        debug_assert!(NV <= REGISTER_VECTORS);
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let mut x = T::vload_block::<NV, false>(s, &v[..n], mask);
+        let y = &y[..count * n];
+        for i in 0..count {
+            let k = if reverse { count - 1 - i } else { i };
+            let row = T::vload_block::<NV, false>(s, &y[k * n..k * n + n], mask);
+            // Two chains for the dot product, so that the adds overlap.
+            let (mut even, mut odd) = (T::vzero(s), T::vzero(s));
+            for t in 0..NV {
+                if t % 2 == 0 {
+                    even = T::vmul_add(s, row[t], x[t], even);
+                } else {
+                    odd = T::vmul_add(s, row[t], x[t], odd);
+                }
+            }
+            let f = T::vsplat(s, tau[k] * T::vsum(s, T::vadd(s, even, odd)));
+            for t in 0..NV {
+                x[t] = T::vneg_mul_add(s, f, row[t], x[t]);
+            }
+        }
+        T::vstore_block::<NV, false>(s, &mut v[..n], mask, &x);
+    }
+
     #[inline(always)]
     pub fn apply_reflectors<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
-        r: &[T],
+        y: &[T],
         n: usize,
         tau: &[T],
         count: usize,
         v: &mut [T],
     ) {
-        for k in 0..count {
-            reflect(s, &r[k * n..k * n + n], tau[k], k, v);
-        }
+        apply_all_reflectors(s, y, n, tau, count, v, false);
     }
 
     #[inline(always)]
     pub fn apply_reflectors_back<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
-        r: &[T],
+        y: &[T],
         n: usize,
         tau: &[T],
         count: usize,
         v: &mut [T],
     ) {
-        for k in (0..count).rev() {
-            reflect(s, &r[k * n..k * n + n], tau[k], k, v);
-        }
+        apply_all_reflectors(s, y, n, tau, count, v, true);
     }
 
     /// The rotation `[c s; -s c]` mapping `(a, b)` to `(h, 0)`, `h = hypot(a, b) >= 0`.

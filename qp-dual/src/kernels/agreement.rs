@@ -380,11 +380,18 @@ fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(),
     }
     let uf = upper(&u, n);
     let t = tol::<T>(n, 64.0);
+    // The reflectors as whole rows `(0, .., 0, 1, w_k)`, as the solver keeps them.
+    let mut y = vec![T::ZERO; q * n];
+    for (c, row) in y.chunks_exact_mut(n).enumerate() {
+        row[c] = T::ONE;
+        row[c + 1..].copy_from_slice(&r[c * n + c + 1..c * n + n]);
+    }
+    let r_rows = y;
     // Column c of R, taken back through Q, is U^-T a_row for the c-th accepted row.
     for (c, row) in (0..me).filter(|&i| accepted[i]).enumerate() {
         let mut col = vec![T::ZERO; n];
         col[..=c].copy_from_slice(&r[c * n..c * n + c + 1]);
-        k.apply_reflectors_back(&r, n, &tau, q, &mut col);
+        k.apply_reflectors_back(&r_rows, n, &tau, q, &mut col);
         let b = f64s(&col);
         // U' b = a_row.
         let scale = a[row * n..row * n + n]
@@ -404,10 +411,10 @@ fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(),
     // Q' then Q is the identity; Q' preserves the norm.
     let x: Vec<T> = rng.vec(n);
     let mut y = x.clone();
-    k.apply_reflectors(&r, n, &tau, q, &mut y);
+    k.apply_reflectors(&r_rows, n, &tau, q, &mut y);
     let (nx, ny) = (k.norm2(&x).to_f64(), k.norm2(&y).to_f64());
     close("|Q'x|", ny, nx, nx, t)?;
-    k.apply_reflectors_back(&r, n, &tau, q, &mut y);
+    k.apply_reflectors_back(&r_rows, n, &tau, q, &mut y);
     close_all("Q Q' x", &f64s(&y), &f64s(&x), nx, t)?;
     Ok(())
 }
