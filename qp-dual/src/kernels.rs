@@ -914,11 +914,17 @@ pub(crate) mod imp {
         m: usize,
     ) -> impl Iterator<Item = (usize, usize, usize)> {
         let w = T::WIDTH;
-        let start = if FULL { from / w * w } else { from };
         let step = BLOCK * w;
-        (start..m).step_by(step).map(move |j0| {
+        let mut j0 = if FULL { from / w * w } else { from };
+        // Not `step_by`: it divides the range's length by the step when it is made.
+        core::iter::from_fn(move || {
+            if j0 >= m {
+                return None;
+            }
             let len = (m - j0).min(step);
-            (len.div_ceil(w), j0, len)
+            let block = (len.div_ceil(w), j0, len);
+            j0 += step;
+            Some(block)
         })
     }
 
