@@ -114,7 +114,7 @@ pub(crate) struct Work<'w, T> {
     /// diagonal stored as reciprocals; kept between solves for `reuse_factorization`.
     pub chol: &'w mut [T],
     /// `J_r`, the reduced factor of the inequality phase, column-major with stride
-    /// `n - n_eq`.
+    /// `n - n_eq`; after it, the equality reflectors as whole rows (`build_reflectors`).
     pub j: &'w mut [T],
     /// `R`, column-major with stride `n`; below the diagonal of the equality columns, the
     /// Householder vectors of `Q`.
@@ -633,8 +633,8 @@ impl<T: Real> Work<'_, T> {
         let col = q - n_eq;
         self.tmp[..n_eq].fill(T::ZERO);
         self.tmp[n_eq..n].copy_from_slice(&self.j[col * nr..col * nr + nr]);
-        let y = &self.j[nr * nr..];
-        self.k.apply_reflectors_back(y, n, self.tau, n_eq, self.tmp);
+        self.k
+            .apply_reflectors_back(&self.j[nr * nr..], n, self.tau, n_eq, self.tmp);
         self.k.backward_solve(self.chol, n, self.tmp);
     }
 
