@@ -505,7 +505,10 @@ impl<T: Real> Work<'_, T> {
         cap: usize,
     ) -> Result<(), SolveError> {
         let n = self.n;
-        while let Some(p) = self.most_violated(prob, settings) {
+        // The iteration count at which `x` was last corrected (`correct_primal`): once per
+        // active set, since every add and drop counts.
+        let mut corrected_at = None;
+        'rows: while let Some(p) = self.most_violated(prob, settings) {
             self.ensure_j();
             // Multiplier the entering row has gathered so far.
             let mut lambda_p = T::ZERO;
@@ -518,6 +521,16 @@ impl<T: Real> Work<'_, T> {
                 if dependent {
                     // z = 0: only a dual step is possible.
                     let Some(block) = step.block else {
+                        // No step at all: infeasible, unless p's violation is drift of `x`
+                        // off the active rows (D17). Correct `x` once per active set; if p
+                        // then holds and has gathered no multiplier, it was never violated.
+                        if corrected_at != Some(self.state.iterations) {
+                            corrected_at = Some(self.state.iterations);
+                            self.correct_primal(prob);
+                            if lambda_p == T::ZERO && !self.is_violated(prob, settings, p) {
+                                continue 'rows;
+                            }
+                        }
                         return Err(self.infeasible(prob, settings, p));
                     };
                     self.move_multipliers(step.t1, &mut lambda_p);
@@ -757,28 +770,53 @@ impl<T: Real> Work<'_, T> {
             self.lambda[k] = self.dual_step[k] + self.d[k];
         }
         self.k.back_substitute(self.r, n, q, self.lambda);
-        // x = U^-1 Q (w_eq, J_r (w_ineq, -g_tail)): the reduced coefficients into x (scratch).
-        for k in n_eq..q {
-            self.x[k - n_eq] = self.dual_step[k];
-        }
+        // x = U^-1 Q (w_eq, J_r (w_ineq, -g_tail)).
         for k in q..n {
-            self.x[k - n_eq] = -self.d[k];
+            self.d[k] = -self.d[k];
         }
-        self.tmp[..n_eq].copy_from_slice(&self.dual_step[..n_eq]);
+        self.d[..q].copy_from_slice(&self.dual_step[..q]);
+        self.primal_from_coefficients();
+        self.x[..n].copy_from_slice(&self.tmp[..n]);
+    }
+
+    /// `tmp = U^-1 Q (d[..n_eq], J_r d[n_eq..n])`: a primal vector from its coefficients
+    /// on the equality part and on `J_r`'s columns (`d` is scratch afterwards).
+    fn primal_from_coefficients(&mut self) {
+        let n = self.n;
+        let (n_eq, nr) = (self.state.n_eq, self.nr());
+        self.tmp[..n_eq].copy_from_slice(&self.d[..n_eq]);
         if self.state.j_formed {
             self.k.combine_columns(
                 &self.j[..nr * nr],
                 nr,
-                &self.x[..nr],
+                &self.d[n_eq..n],
                 &mut self.tmp[n_eq..n],
             );
         } else {
-            self.tmp[n_eq..n].copy_from_slice(&self.x[..nr]);
+            self.tmp[n_eq..n].copy_from_slice(&self.d[n_eq..n]);
         }
         self.k
             .apply_reflectors_back(&self.j[nr * nr..], n, self.tau, n_eq, self.tmp);
         self.k.backward_solve(self.chol, n, self.tmp);
-        self.x[..n].copy_from_slice(&self.tmp[..n]);
+    }
+
+    /// `x += J1 R^-T (b_A - N_A' x)`: the smallest step (in the metric of `P`) that puts `x`
+    /// back on its active rows. The `x += t z` updates drift off them by rounding, and at an
+    /// ill-conditioned vertex a drift of 1e-13 in the rows' values moves `x` by 1e-8, enough
+    /// to make a dependent row look violated (D17). The multipliers are left as they are.
+    fn correct_primal(&mut self, prob: &Problem<T>) {
+        let n = self.n;
+        let q = self.state.n_active;
+        // w = R^-T r (forward substitution with R'), into d[..q]; no J_r part beyond q.
+        for k in 0..q {
+            let c = self.active[k];
+            let col = &self.r[k * n..k * n + k];
+            let r = rhs(prob, c) - self.normal_dot_x(prob, c) - self.k.dot(col, &self.d[..k]);
+            self.d[k] = r / self.r[k * n + k];
+        }
+        self.d[q..n].fill(T::ZERO);
+        self.primal_from_coefficients();
+        self.k.axpy(T::ONE, &self.tmp[..n], self.x);
     }
 
     /// Phase 1: the equality rows, as one Householder QR of `U^-T A'` (the same `R` the
@@ -1189,6 +1227,18 @@ impl<T: Real> Work<'_, T> {
                 &mut self.d[n_eq..n],
             );
         }
+    }
+
+    /// Whether the side `c` fails its primal test at `x`, as in [`Work::most_violated`].
+    fn is_violated(&self, prob: &Problem<T>, settings: &Settings<T>, c: Constraint) -> bool {
+        let norm = match c {
+            Constraint::Equality(i) => self.eq_norm[i],
+            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => self.ineq_norm[i],
+            Constraint::BoundLower(_) | Constraint::BoundUpper(_) => T::ONE,
+        };
+        let side = rhs(prob, c);
+        let violation = side - self.normal_dot_x(prob, c);
+        self.primal_test(settings).violated(violation, side, norm)
     }
 
     /// `n_c' x` for the GI normal of `c`.

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{check_kkt, objective, random_problem, Rng, Shape};
+use common::{check_kkt, objective, objective_gap_bound, random_problem, Rng, Shape};
 use proptest::prelude::*;
 use qp_dual::{DynSolver, SimdLevel};
 
@@ -64,7 +64,10 @@ proptest! {
         }
         let f_opt = objective(&prob, sol.x);
         let f0 = objective(&prob, &x0);
-        prop_assert!(f_opt <= f0 + 1e-9 * (1.0 + f0.abs()), "objective {} worse than feasible point's {}", f_opt, f0);
+        // No worse than x0 beyond what convexity allows this KKT point (its complementarity
+        // gap), plus rounding of the objective itself.
+        let gap = objective_gap_bound(&prob, &sol, &x0);
+        prop_assert!(f_opt <= f0 + gap + 1e-9 * (1.0 + f0.abs()), "objective {} worse than feasible point's {} by more than the gap bound {:e}", f_opt, f0, gap);
         prop_assert!((f_opt - sol.objective).abs() <= 1e-9 * (1.0 + f_opt.abs()));
     }
 }
@@ -98,4 +101,32 @@ fn generated_problems_have_active_inequalities() {
         total_ineq_active >= 2 * 200,
         "too few active rows: {total_ineq_active}"
     );
+}
+
+/// D17, a case the property test drew: 21 equalities and 14 inequalities active at a vertex
+/// whose multipliers reach 1.4e8. The `x += t z` updates had drifted 1e-13 off the active
+/// rows, which moved `x` by 1e-8 and left a dependent row violated by 7.6e-8, three times
+/// its tolerance; every dual step was negative, the certificate (rightly) did not verify, and
+/// the AVX2 level answered Inaccurate on a feasible problem. The solver now puts `x` back on
+/// its active rows before it calls such a row infeasible.
+#[test]
+fn drift_off_an_ill_conditioned_vertex_is_corrected_not_called_infeasible() {
+    let s = Shape {
+        n: 35,
+        me: 21,
+        mi: 68,
+        bounds: false,
+        cond: 586.0899875077733,
+    };
+    let (owned, x0) = random_problem(&mut Rng(3175371509130192141), s);
+    let prob = owned.as_problem();
+    for simd in [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512] {
+        let mut solver = DynSolver::new(s.n, s.me, s.mi);
+        solver.settings.simd = simd;
+        let sol = solver
+            .solve(&prob)
+            .unwrap_or_else(|e| panic!("{simd:?}: {e}"));
+        check_kkt(&prob, &sol, 1e-7).unwrap_or_else(|e| panic!("{simd:?}: {e}"));
+        assert!(objective(&prob, sol.x) <= objective(&prob, &x0) + 1e-9);
+    }
 }

@@ -18,6 +18,47 @@ pub fn objective(prob: &Problem, x: &[f64]) -> f64 {
     f
 }
 
+/// How much worse than any feasible `x0` a KKT point's objective can be, by convexity:
+/// `f(x0) >= f(x) + g'(x0 - x)` with `g = Px + q = -(A'y_eq + C'y_ineq + y_bounds) + res`
+/// gives `f(x) - f(x0) <= sum_i |y_i| |side_i - n_i'x| + sum_j |res_j| |x0_j - x_j|`: the
+/// complementarity gap of the point plus its stationarity residual along `x0 - x`. (At an
+/// ill-conditioned vertex, multipliers of 1e6 times a rounding-size distance of `x` from its
+/// active rows make the first term 1e-5 while every KKT test passes.)
+pub fn objective_gap_bound(prob: &Problem, sol: &Solution, x0: &[f64]) -> f64 {
+    let n = prob.n;
+    let x = sol.x;
+    let mut res: Vec<f64> = (0..n)
+        .map(|i| dotp(row(prob.p, n, i), x) + prob.q[i])
+        .collect();
+    let mut gap = 0.0;
+    for i in 0..prob.me() {
+        let r = row(prob.a, n, i);
+        let y = sol.y_eq[i];
+        gap += y.abs() * (prob.b[i] - dotp(r, x)).abs();
+        res.iter_mut().zip(r).for_each(|(s, a)| *s += a * y);
+    }
+    for i in 0..prob.mi() {
+        let r = row(prob.c, n, i);
+        let y = sol.y_ineq[i];
+        let side = if y > 0.0 { prob.u[i] } else { prob.l[i] };
+        if y != 0.0 {
+            gap += y.abs() * (side - dotp(r, x)).abs();
+        }
+        res.iter_mut().zip(r).for_each(|(s, c)| *s += c * y);
+    }
+    for j in 0..sol.y_bounds.len().min(n) {
+        let y = sol.y_bounds[j];
+        if y != 0.0 {
+            let side = if y > 0.0 { prob.ub[j] } else { prob.lb[j] };
+            gap += y.abs() * (side - x[j]).abs();
+        }
+        res[j] += y;
+    }
+    gap + (0..n)
+        .map(|j| res[j].abs() * (x0[j] - x[j]).abs())
+        .sum::<f64>()
+}
+
 fn row(m: &[f64], n: usize, i: usize) -> &[f64] {
     &m[i * n..(i + 1) * n]
 }
