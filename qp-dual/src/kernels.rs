@@ -856,6 +856,144 @@ pub(crate) mod imp {
         out
     }
 
+    /// Calls `$f::<S, T, NV, ..>(args)` with `NV = $len.div_ceil(WIDTH)` as a constant and
+    /// returns its result from the enclosing function, when `NV` is 1 to
+    /// [`REGISTER_VECTORS`]; otherwise does nothing (the caller's general loop follows).
+    macro_rules! in_registers {
+        (@ $len:expr, $f:ident::<$S:ident, $T:ident> $args:tt; $($nv:literal)*) => {
+            match $len.div_ceil(<$T as Lanes<$S>>::WIDTH) {
+                $($nv => return $f::<$S, $T, $nv> $args,)*
+                _ => {}
+            }
+        };
+        // 1 to REGISTER_VECTORS.
+        ($len:expr, $f:ident::<$S:ident, $T:ident> $args:tt) => {
+            in_registers!(@ $len, $f::<$S, $T> $args; 1 2 3 4 5 6 7 8 9 10)
+        };
+    }
+
+    /// Calls `$f::<S, T, NV, B>(args)` for each block `B` listed that is below `NV` (a
+    /// constant block index keeps every vector of `x` in a register).
+    macro_rules! each_block {
+        ($f:ident::<$S:ident, $T:ident, $NV:ident> $args:tt; $($b:literal)*) => {
+            $(if $b < $NV {
+                $f::<$S, $T, $NV, $b> $args;
+            })*
+        };
+    }
+
+    /// [`forward_solve`] with `v` held in `NV` vectors (the last one masked), by columns of
+    /// `L = U'`, which are the rows of `U` (contiguous): `x_j = v_j / U_jj`, then `v -=
+    /// x_j U[j][..]` as whole vectors from `x_j`'s own on (the lanes it spoils are solved
+    /// already and not read again). The dot form spent most of its instructions on partial
+    /// vectors and on the sums of lanes of short rows.
+    #[inline(always)]
+    fn forward_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        u: &[T],
+        n: usize,
+        v: &mut [T],
+        start: usize,
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let v = &mut v[..n];
+        let u = &u[..n * n];
+        let mut x = T::vload_block::<NV, false>(s, v, mask);
+        each_block!(forward_block::<S, T, NV>(s, &mut x, u, n, v, start, mask); 0 1 2 3 4 5 6 7 8 9);
+    }
+
+    /// The columns `j` of block `B` (lanes of `x[B]`) of [`forward_in_registers`].
+    #[inline(always)]
+    fn forward_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const B: usize>(
+        s: S,
+        x: &mut [V<S, T>; NV],
+        u: &[T],
+        n: usize,
+        v: &mut [T],
+        start: usize,
+        mask: T::M,
+    ) {
+        let w = T::WIDTH;
+        let lo = B * w;
+        for j in lo.max(start)..n.min(lo + w) {
+            let row = &u[j * n..j * n + n];
+            let f = T::vmul(s, T::vbroadcast_lane(s, x[B], j - lo), T::vsplat(s, row[j]));
+            let xj = T::vfirst(s, f);
+            v[j] = xj;
+            if xj == T::ZERO {
+                continue;
+            }
+            for (t, xt) in x.iter_mut().enumerate().skip(B) {
+                let r = if t + 1 < NV {
+                    T::vload(s, &row[t * w..])
+                } else {
+                    T::vload_mask(s, &row[t * w..], mask)
+                };
+                *xt = T::vneg_mul_add(s, f, r, *xt);
+            }
+        }
+    }
+
+    /// `v[..n] <- T^-1 v[..n]` for an upper-triangular `T` given by columns: column `j`
+    /// is `cols[j * stride..][..=j]` (the diagonal last, a reciprocal when `reciprocal`;
+    /// `cols` continues for at least `n` entries after each column's start), with `v` held
+    /// in `NV` vectors: the column sweep of [`forward_in_registers`] from the last column
+    /// back.
+    #[inline(always)]
+    fn backward_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        cols: &[T],
+        stride: usize,
+        n: usize,
+        v: &mut [T],
+        reciprocal: bool,
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let v = &mut v[..n];
+        let mut x = T::vload_block::<NV, false>(s, v, mask);
+        each_block!(backward_block::<S, T, NV>(s, &mut x, cols, stride, n, v, reciprocal, mask); 9 8 7 6 5 4 3 2 1 0);
+    }
+
+    /// The columns `j` of block `B` (lanes of `x[B]`, last first) of
+    /// [`backward_in_registers`].
+    #[inline(always)]
+    fn backward_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const B: usize>(
+        s: S,
+        x: &mut [V<S, T>; NV],
+        cols: &[T],
+        stride: usize,
+        n: usize,
+        v: &mut [T],
+        reciprocal: bool,
+        mask: T::M,
+    ) {
+        let w = T::WIDTH;
+        let lo = B * w;
+        for j in (lo..n.min(lo + w)).rev() {
+            let col = &cols[j * stride..j * stride + n];
+            let lane = T::vbroadcast_lane(s, x[B], j - lo);
+            let (f, xj) = if reciprocal {
+                let f = T::vmul(s, lane, T::vsplat(s, col[j]));
+                (f, T::vfirst(s, f))
+            } else {
+                let xj = T::vfirst(s, lane) / col[j];
+                (T::vsplat(s, xj), xj)
+            };
+            v[j] = xj;
+            if xj == T::ZERO {
+                continue;
+            }
+            for (t, xt) in x.iter_mut().enumerate().take(B + 1) {
+                let c = if t + 1 < NV {
+                    T::vload(s, &col[t * w..])
+                } else {
+                    T::vload_mask(s, &col[t * w..], mask)
+                };
+                *xt = T::vneg_mul_add(s, f, c, *xt);
+            }
+        }
+    }
+
     #[inline(always)]
     pub fn forward_solve<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -864,6 +1002,7 @@ pub(crate) mod imp {
         v: &mut [T],
         start: usize,
     ) {
+        in_registers!(n, forward_in_registers::<S, T>(s, u, n, v, start));
         // With L = U' (lower triangle of u), by blocks of four rows: their dots with the
         // solved part in one pass, then the 4 x 4 triangle.
         let v = &mut v[..n];
@@ -885,6 +1024,8 @@ pub(crate) mod imp {
 
     #[inline(always)]
     pub fn backward_solve<S: Copy, T: Scalar + Lanes<S>>(s: S, u: &[T], n: usize, v: &mut [T]) {
+        // Column j of U is row j of L = U' (the lower triangle), the diagonal last.
+        in_registers!(n, backward_in_registers::<S, T>(s, u, n, n, v, true));
         // By blocks of four rows from the bottom: their dots with the solved tail in one
         // pass, then the 4 x 4 triangle.
         let v = &mut v[..n];
@@ -1448,15 +1589,10 @@ pub(crate) mod imp {
         if count == 0 {
             return;
         }
-        macro_rules! in_registers {
-            ($($nv:literal)*) => {
-                match n.div_ceil(T::WIDTH) {
-                    $($nv => return reflect_in_registers::<S, T, $nv>(s, y, n, tau, count, v, reverse),)*
-                    _ => {}
-                }
-            };
-        }
-        in_registers!(1 2 3 4 5 6 7 8 9 10);
+        in_registers!(
+            n,
+            reflect_in_registers::<S, T>(s, y, n, tau, count, v, reverse)
+        );
         for i in 0..count {
             let k = if reverse { count - 1 - i } else { i };
             reflect(s, &y[k * n..k * n + n], tau[k], k, v);
@@ -1647,6 +1783,7 @@ pub(crate) mod imp {
         q: usize,
         v: &mut [T],
     ) {
+        in_registers!(q, backward_in_registers::<S, T>(s, r, n, q, v, false));
         for k in (0..q).rev() {
             let vk = v[k] / r[k * n + k];
             v[k] = vk;

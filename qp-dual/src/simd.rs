@@ -68,6 +68,10 @@ pub trait Lanes<S: Copy>: Copy + Sized {
     fn vabs(s: S, a: Self::V) -> Self::V;
     /// Lane-wise maximum (NaN lanes may be dropped; callers check finiteness separately).
     fn vmax(s: S, a: Self::V, b: Self::V) -> Self::V;
+    /// Every lane set to lane `lane` of `v` (`lane < WIDTH`).
+    fn vbroadcast_lane(s: S, v: Self::V, lane: usize) -> Self::V;
+    /// Lane 0.
+    fn vfirst(s: S, v: Self::V) -> Self;
     /// The sum of the lanes.
     fn vsum(s: S, v: Self::V) -> Self;
     /// The largest lane.
@@ -90,6 +94,14 @@ macro_rules! portable {
             #[inline(always)]
             fn vsplat(_: Portable, v: Self) -> Self::V {
                 [v; 4]
+            }
+            #[inline(always)]
+            fn vbroadcast_lane(_: Portable, v: Self::V, lane: usize) -> Self::V {
+                [v[lane]; 4]
+            }
+            #[inline(always)]
+            fn vfirst(_: Portable, v: Self::V) -> Self {
+                v[0]
             }
             #[inline(always)]
             fn vload(_: Portable, x: &[Self]) -> Self::V {
@@ -518,6 +530,24 @@ mod x86 {
             unsafe { _mm256_set1_pd(v) }
         }
         #[inline(always)]
+        fn vbroadcast_lane(_: Avx2, v: __m256d, lane: usize) -> __m256d {
+            let l = 2 * (lane & 3) as i32;
+            // SAFETY: see above; the permutation reads the two 32-bit halves of 64-bit lane
+            // `lane` (the index's low three bits pick a 32-bit lane; no memory is touched).
+            unsafe {
+                let idx = _mm256_add_epi32(
+                    _mm256_set1_epi32(l),
+                    _mm256_setr_epi32(0, 1, 0, 1, 0, 1, 0, 1),
+                );
+                _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), idx))
+            }
+        }
+        #[inline(always)]
+        fn vfirst(_: Avx2, v: __m256d) -> f64 {
+            // SAFETY: see above.
+            unsafe { _mm256_cvtsd_f64(v) }
+        }
+        #[inline(always)]
         fn vload(_: Avx2, x: &[f64]) -> __m256d {
             let x = &x[..4];
             // SAFETY: see above; `x` has 4 entries.
@@ -668,6 +698,16 @@ mod x86 {
         fn vsplat(_: Avx2, v: f32) -> __m256 {
             // SAFETY: see above.
             unsafe { _mm256_set1_ps(v) }
+        }
+        #[inline(always)]
+        fn vbroadcast_lane(_: Avx2, v: __m256, lane: usize) -> __m256 {
+            // SAFETY: see above; the index's low three bits pick the lane.
+            unsafe { _mm256_permutevar8x32_ps(v, _mm256_set1_epi32((lane & 7) as i32)) }
+        }
+        #[inline(always)]
+        fn vfirst(_: Avx2, v: __m256) -> f32 {
+            // SAFETY: see above.
+            unsafe { _mm256_cvtss_f32(v) }
         }
         #[inline(always)]
         fn vload(_: Avx2, x: &[f32]) -> __m256 {
@@ -832,6 +872,16 @@ mod x86 {
             unsafe { _mm512_set1_pd(v) }
         }
         #[inline(always)]
+        fn vbroadcast_lane(_: Avx512, v: __m512d, lane: usize) -> __m512d {
+            // SAFETY: see above; the index's low three bits pick the lane.
+            unsafe { _mm512_permutexvar_pd(_mm512_set1_epi64((lane & 7) as i64), v) }
+        }
+        #[inline(always)]
+        fn vfirst(_: Avx512, v: __m512d) -> f64 {
+            // SAFETY: see above.
+            unsafe { _mm512_cvtsd_f64(v) }
+        }
+        #[inline(always)]
         fn vload(_: Avx512, x: &[f64]) -> __m512d {
             let x = &x[..8];
             // SAFETY: see above; `x` has 8 entries.
@@ -977,6 +1027,16 @@ mod x86 {
         fn vsplat(_: Avx512, v: f32) -> __m512 {
             // SAFETY: see above.
             unsafe { _mm512_set1_ps(v) }
+        }
+        #[inline(always)]
+        fn vbroadcast_lane(_: Avx512, v: __m512, lane: usize) -> __m512 {
+            // SAFETY: see above; the index's low four bits pick the lane.
+            unsafe { _mm512_permutexvar_ps(_mm512_set1_epi32((lane & 15) as i32), v) }
+        }
+        #[inline(always)]
+        fn vfirst(_: Avx512, v: __m512) -> f32 {
+            // SAFETY: see above.
+            unsafe { _mm512_cvtss_f32(v) }
         }
         #[inline(always)]
         fn vload(_: Avx512, x: &[f32]) -> __m512 {

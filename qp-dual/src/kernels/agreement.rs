@@ -12,9 +12,10 @@ use std::vec;
 use std::vec::Vec;
 
 /// Lengths that cover: shorter than a vector, exact multiples of 2, 4, 8 and 16 lanes, and
-/// every remainder of the widest (16 f32 lanes under AVX-512).
+/// every remainder of the widest (16 f32 lanes under AVX-512); above 40, the triangular
+/// solves' and reflectors' general loops for v too long for registers (AVX2, portable).
 const LENGTHS: &[usize] = &[
-    1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 23, 24, 26, 31, 32, 33, 38, 40,
+    1, 2, 3, 4, 5, 7, 8, 9, 12, 15, 16, 17, 23, 24, 26, 31, 32, 33, 38, 40, 41, 45,
 ];
 
 struct Rng(u64);
