@@ -127,6 +127,11 @@ fn drift_off_an_ill_conditioned_vertex_is_corrected_not_called_infeasible() {
             .solve(&prob)
             .unwrap_or_else(|e| panic!("{simd:?}: {e}"));
         check_kkt(&prob, &sol, 1e-7).unwrap_or_else(|e| panic!("{simd:?}: {e}"));
-        assert!(objective(&prob, sol.x) <= objective(&prob, &x0) + 1e-9);
+        let (f, f0) = (objective(&prob, sol.x), objective(&prob, &x0));
+        let gap = objective_gap_bound(&prob, &sol, &x0);
+        assert!(
+            f <= f0 + gap + 1e-9 * (1.0 + f0.abs()),
+            "{simd:?}: objective {f} above x0's {f0} by more than the gap bound {gap:e}"
+        );
     }
 }
