@@ -521,6 +521,13 @@ pub(crate) mod imp {
     /// (an outlined function per width).
     const BLOCK: usize = 4;
 
+    /// Most vectors the equality phase's loops keep in registers ([`blocks`]): a row of
+    /// `B` of up to 24 f64 lanes (AVX2) in one block, so that each reflector passes over
+    /// the rows once rather than twice. With 6 rather than [`BLOCK`], callgrind counted
+    /// 74k instructions against 81k on the MO-QP (26/18/0) and 140k against 156k on the
+    /// non-sequential QP (38/24/8), for two more widths of the equality kernels only.
+    const QR_BLOCK: usize = 6;
+
     /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
     /// length `n`, and its length: the blocks register-blocked loops run over.
     #[inline(always)]
@@ -533,12 +540,34 @@ pub(crate) mod imp {
     /// Calls `$f::<S, T, NV, ..>(args)` with the block's number of vectors as a constant
     /// (1 to [`BLOCK`]).
     macro_rules! by_width {
-        ($nv:expr, $f:ident::<$S:ident, $T:ident $(, $c:ident)*>($($arg:expr),* $(,)?)) => {
-            match $nv {
-                1 => $f::<$S, $T, 1 $(, $c)*>($($arg),*),
-                2 => $f::<$S, $T, 2 $(, $c)*>($($arg),*),
-                3 => $f::<$S, $T, 3 $(, $c)*>($($arg),*),
-                _ => $f::<$S, $T, BLOCK $(, $c)*>($($arg),*),
+        // The widths listed, in turn, then `$last` for any other.
+        (@ $nv:expr, [] $last:ident,
+         $f:ident::<$S:ident, $T:ident $(, $c:ident)*>($($arg:expr),* $(,)?)) => {
+            $f::<$S, $T, $last $(, $c)*>($($arg),*)
+        };
+        (@ $nv:expr, [$w:literal $($ws:literal)*] $last:ident,
+         $f:ident::<$S:ident, $T:ident $(, $c:ident)*>($($arg:expr),* $(,)?)) => {
+            if $nv == $w {
+                $f::<$S, $T, $w $(, $c)*>($($arg),*)
+            } else {
+                by_width!(@ $nv, [$($ws)*] $last, $f::<$S, $T $(, $c)*>($($arg),*))
+            }
+        };
+        ($nv:expr, $($call:tt)*) => {
+            by_width!(@ $nv, [1 2 3] BLOCK, $($call)*)
+        };
+    }
+
+    /// [`by_width!`] for the equality phase's blocks: 1 to [`QR_BLOCK`] on padded rows
+    /// (`FULL`), 1 to [`BLOCK`] otherwise (rare: the scratch had no room for padding; the
+    /// branch on the constant `FULL` is resolved when the kernel is compiled, so each
+    /// variant compiles only its own widths).
+    macro_rules! by_qr_width {
+        ($full:ident, $nv:expr, $($call:tt)*) => {
+            if $full {
+                by_width!(@ $nv, [1 2 3 4 5] QR_BLOCK, $($call)*)
+            } else {
+                by_width!(@ $nv, [1 2 3] BLOCK, $($call)*)
             }
         };
     }
@@ -924,13 +953,26 @@ pub(crate) mod imp {
                 continue;
             }
             for (t, xt) in x.iter_mut().enumerate().skip(B) {
-                let r = if t + 1 < NV {
-                    T::vload(s, &row[t * w..])
-                } else {
-                    T::vload_mask(s, &row[t * w..], mask)
-                };
+                let r = vector_of_block::<S, T, NV>(s, row, t, mask);
                 *xt = T::vneg_mul_add(s, f, r, *xt);
             }
+        }
+    }
+
+    /// Vector `t` of the `NV` that [`Lanes::vload_block::<NV, false>`] loads from `x`: whole,
+    /// or masked by `mask` when it is the last.
+    #[inline(always)]
+    fn vector_of_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        x: &[T],
+        t: usize,
+        mask: T::M,
+    ) -> V<S, T> {
+        let x = &x[t * T::WIDTH..];
+        if t + 1 < NV {
+            T::vload(s, x)
+        } else {
+            T::vload_mask(s, x, mask)
         }
     }
 
@@ -984,11 +1026,7 @@ pub(crate) mod imp {
                 continue;
             }
             for (t, xt) in x.iter_mut().enumerate().take(B + 1) {
-                let c = if t + 1 < NV {
-                    T::vload(s, &col[t * w..])
-                } else {
-                    T::vload_mask(s, &col[t * w..], mask)
-                };
+                let c = vector_of_block::<S, T, NV>(s, col, t, mask);
                 *xt = T::vneg_mul_add(s, f, c, *xt);
             }
         }
@@ -1046,16 +1084,16 @@ pub(crate) mod imp {
         }
     }
 
-    /// The blocks of the columns `from..m` of a row (each at most [`BLOCK`] vectors) and
-    /// their lengths, for a row of `m` entries; with `FULL`, `m` is a multiple of the width
-    /// (a padded row) and the blocks start at a multiple of it.
+    /// The blocks of the columns `from..m` of a row (each at most [`QR_BLOCK`] vectors with
+    /// `FULL`, else [`BLOCK`]) and their lengths, for a row of `m` entries; with `FULL`, `m`
+    /// is a multiple of the width (a padded row) and the blocks start at a multiple of it.
     #[inline(always)]
     fn blocks<S: Copy, T: Lanes<S>, const FULL: bool>(
         from: usize,
         m: usize,
     ) -> impl Iterator<Item = (usize, usize, usize)> {
         let w = T::WIDTH;
-        let step = BLOCK * w;
+        let step = if FULL { QR_BLOCK } else { BLOCK } * w;
         let mut j0 = if FULL { from / w * w } else { from };
         // Not `step_by`: it divides the range's length by the step when it is made.
         core::iter::from_fn(move || {
@@ -1192,7 +1230,7 @@ pub(crate) mod imp {
         let mut t_next = T::ZERO;
         let next_lane = match next {
             Some((c, _)) if (j0..j0 + len).contains(&c) => {
-                let mut lanes = [T::ZERO; 8 * BLOCK * 2];
+                let mut lanes = [T::ZERO; 8 * QR_BLOCK * 2];
                 T::vstore_block::<NV, false>(s, &mut lanes[..len], mask, &wt);
                 t_next = lanes[c - j0];
                 Some(c - j0)
@@ -1251,7 +1289,8 @@ pub(crate) mod imp {
         out: &mut [T],
     ) {
         for (nv, j0, len) in blocks::<S, T, FULL>(0, m) {
-            by_width!(
+            by_qr_width!(
+                FULL,
                 nv,
                 column_squares_block::<S, T, FULL>(s, b, m, from, to, j0, len, out)
             );
@@ -1335,7 +1374,8 @@ pub(crate) mod imp {
     ) {
         for (nv, j0, len) in blocks::<S, T, FULL>(from, m) {
             let here = next.as_mut().map(|(c, out)| (*c, &mut **out));
-            by_width!(
+            by_qr_width!(
+                FULL,
                 nv,
                 reflect_columns::<S, T, FULL>(s, b, m, first, v, tau, j0, len, here)
             );
@@ -1455,15 +1495,19 @@ pub(crate) mod imp {
             }
         }
         // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
-        let (nv_row, _) = block::<S, T>(0, sb);
+        let nv_row = sb.div_ceil(T::WIDTH);
         let mut i = 0;
         while i < n {
-            if i + 1 < n && nv_row <= PAIR && sb <= BLOCK * T::WIDTH {
-                by_width!(nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
+            if i + 1 < n && nv_row <= PAIR.min(if FULL { QR_BLOCK } else { BLOCK }) {
+                by_qr_width!(FULL, nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
                 i += 2;
             } else {
                 for (nv, j0, len) in blocks::<S, T, FULL>(0, sb) {
-                    by_width!(nv, trsm_block::<S, T, FULL>(s, u, n, b, sb, i, j0, len));
+                    by_qr_width!(
+                        FULL,
+                        nv,
+                        trsm_block::<S, T, FULL>(s, u, n, b, sb, i, j0, len)
+                    );
                 }
                 i += 1;
             }
