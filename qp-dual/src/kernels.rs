@@ -524,8 +524,9 @@ pub(crate) mod imp {
     /// Most vectors the equality phase's loops keep in registers ([`blocks`]): a row of
     /// `B` of up to 24 f64 lanes (AVX2) in one block, so that each reflector passes over
     /// the rows once rather than twice. With 6 rather than [`BLOCK`], callgrind counted
-    /// 74k instructions against 81k on the MO-QP (26/18/0) and 140k against 156k on the
-    /// non-sequential QP (38/24/8), for two more widths of the equality kernels only.
+    /// 75.7k instructions against 81.5k on the MO-QP (26/18/0) and 143k against 156k on the
+    /// non-sequential QP (38/24/8), for two more widths of the equality kernels only (6 for
+    /// every kernel saved 1.5-3k more, in the Cholesky, for a larger compile time).
     const QR_BLOCK: usize = 6;
 
     /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
