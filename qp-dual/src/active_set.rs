@@ -205,7 +205,7 @@ impl<T: Real> Work<'_, T> {
         let n = self.n;
         settings.validate()?;
         let reuse = warm.reuse_factorization && self.state.factored_n == Some(n);
-        prob.validate(!reuse)?;
+        self.k.validate(prob, !reuse)?;
         if let InitialActiveSet::Given(list) = warm.active_set {
             check_rows(prob, list)?;
         }

@@ -18,8 +18,10 @@
 //! (column `k` holds `R[0..=k, k]`, and for the equality columns the reflector below the
 //! diagonal); the reduced factor `J` column-major with stride `nr`.
 
+use crate::problem::Problem;
 use crate::scalar::{Real, Scalar};
 use crate::simd::{dispatch, Isa, Kernel, Lanes, SimdLevel};
+use crate::status::InputError;
 
 /// The kernels bound to the instruction set of one solve.
 #[derive(Clone, Copy, Debug)]
@@ -70,7 +72,7 @@ macro_rules! kernels {
         impl Kernels {
             $(
                 $(#[$doc])*
-                #[inline]
+                #[inline(always)]
                 #[allow(clippy::too_many_arguments, clippy::unused_unit)]
                 pub(crate) fn $name<$lt, T: Real>(self, $($arg: $ty),*) -> $ret {
                     dispatch(self.isa, call::$name { $($arg),* })
@@ -126,6 +128,9 @@ kernels! {
         u: &'a mut [T],
         tolerance: T,
     ) -> Result<(), (usize, T)>;
+    /// [`Problem::validate`](crate::Problem::validate), compiled for the solve's
+    /// instruction set (its passes over `P` and the rows are a tenth of a small solve).
+    fn validate<'a>(prob: &'a Problem<'a, T>, check_hessian: bool) -> Result<(), InputError>;
     /// `v <- U^-T v`; `v[..start]` must be zero (it stays zero, and is skipped).
     fn forward_solve<'a>(u: &'a [T], n: usize, v: &'a mut [T], start: usize) -> ();
     /// `v <- U^-1 v`.
@@ -529,6 +534,16 @@ pub(crate) mod imp {
     /// every kernel saved 1.5-3k more, in the Cholesky, for a larger compile time).
     const QR_BLOCK: usize = 6;
 
+    /// Most vectors of an equality-phase block: [`QR_BLOCK`] on padded rows (`full`), else
+    /// [`BLOCK`] (the widths [`by_qr_width!`] compiles).
+    const fn qr_block(full: bool) -> usize {
+        if full {
+            QR_BLOCK
+        } else {
+            BLOCK
+        }
+    }
+
     /// The number of vectors, at most [`BLOCK`], of a segment starting at `from` of a row of
     /// length `n`, and its length: the blocks register-blocked loops run over.
     #[inline(always)]
@@ -674,13 +689,17 @@ pub(crate) mod imp {
     ) {
         let first = |f: &[T]| f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
         let start = first(f0).min(first(f1));
-        for k in start..f0.len() {
-            let x = load_block::<S, T, NV, FULL>(
-                s,
-                &rows[k * stride + j0..k * stride + j0 + len],
-                mask,
-            );
-            let (a, b) = (T::vsplat(s, f0[k]), T::vsplat(s, f1[k]));
+        // The block proved inside a row once, and the rows taken off the front one at a
+        // time: the loop then indexes nothing (the checks were a third of its
+        // instructions), and no `chunks_exact` divides by the stride.
+        let count = f0.len().min(f1.len());
+        assert!(j0 + len <= stride);
+        let mut rest = &rows[start * stride..];
+        for (&a, &b) in f0[start..count].iter().zip(&f1[start..count]) {
+            let (row, tail) = rest.split_at(stride);
+            rest = tail;
+            let x = load_block::<S, T, NV, FULL>(s, &row[j0..j0 + len], mask);
+            let (a, b) = (T::vsplat(s, a), T::vsplat(s, b));
             for t in 0..NV {
                 acc0[t] = T::vneg_mul_add(s, a, x[t], acc0[t]);
                 acc1[t] = T::vneg_mul_add(s, b, x[t], acc1[t]);
@@ -767,11 +786,22 @@ pub(crate) mod imp {
         let (head, below) = u.split_at_mut((i + 1) * n);
         let row = &mut head[i * n + i..];
         row[0] = inv;
+        // (`i` proved inside each row once: no check per entry.)
+        assert!(i < n);
         for (v, lower) in row[1..].iter_mut().zip(below.chunks_exact_mut(n)) {
             *v *= inv;
             lower[i] = *v;
         }
         Ok(())
+    }
+
+    #[inline(always)]
+    pub fn validate<S: Copy, T: Real + Lanes<S>>(
+        _: S,
+        prob: &Problem<T>,
+        check_hessian: bool,
+    ) -> Result<(), InputError> {
+        prob.validate(check_hessian)
     }
 
     #[inline(always)]
@@ -1094,7 +1124,7 @@ pub(crate) mod imp {
         m: usize,
     ) -> impl Iterator<Item = (usize, usize, usize)> {
         let w = T::WIDTH;
-        let step = if FULL { QR_BLOCK } else { BLOCK } * w;
+        let step = qr_block(FULL) * w;
         let mut j0 = if FULL { from / w * w } else { from };
         // Not `step_by`: it divides the range's length by the step when it is made.
         core::iter::from_fn(move || {
@@ -1465,6 +1495,31 @@ pub(crate) mod imp {
         q
     }
 
+    /// `B = A'` for the row-major `m x n` matrix `a`, into the row-major `b` of stride
+    /// `sb >= m` (its padding zeroed): four rows of `A` at a time, each row of `B` written
+    /// once per four (a column at a time took twice the instructions).
+    #[inline(always)]
+    fn transpose_into<T: Scalar>(a: &[T], n: usize, m: usize, b: &mut [T], sb: usize) {
+        let row = |c: usize| &a[c * n..c * n + n];
+        let mut c = 0;
+        while c + 4 <= m {
+            let (r0, r1, r2, r3) = (row(c), row(c + 1), row(c + 2), row(c + 3));
+            let columns = r0.iter().zip(r1).zip(r2.iter().zip(r3));
+            for (brow, ((&v0, &v1), (&v2, &v3))) in b.chunks_exact_mut(sb).zip(columns) {
+                brow[c..c + 4].copy_from_slice(&[v0, v1, v2, v3]);
+            }
+            c += 4;
+        }
+        for brow in b.chunks_exact_mut(sb) {
+            brow[m..].fill(T::ZERO);
+        }
+        for c in c..m {
+            for (brow, &v) in b.chunks_exact_mut(sb).zip(row(c)) {
+                brow[c] = v;
+            }
+        }
+    }
+
     /// One batch of `m` equality rows `a` (row-major, `m x n`) onto the `q` columns of R
     /// made so far; returns the new number of columns. `B = U^-T A'` is kept row-major with
     /// stride `sb >= m` (the batch's right-hand sides side by side), so that the triangular
@@ -1487,19 +1542,12 @@ pub(crate) mod imp {
         mut q: usize,
     ) -> usize {
         let b = &mut scratch[..n * sb];
-        for brow in b.chunks_exact_mut(sb) {
-            brow[m..].fill(T::ZERO);
-        }
-        for (c, row) in a.chunks_exact(n).enumerate() {
-            for (brow, &v) in b.chunks_exact_mut(sb).zip(row) {
-                brow[c] = v;
-            }
-        }
+        transpose_into(a, n, m, b, sb);
         // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
         let nv_row = sb.div_ceil(T::WIDTH);
         let mut i = 0;
         while i < n {
-            if i + 1 < n && nv_row <= PAIR.min(if FULL { QR_BLOCK } else { BLOCK }) {
+            if i + 1 < n && nv_row <= PAIR.min(qr_block(FULL)) {
                 by_qr_width!(FULL, nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
                 i += 2;
             } else {

@@ -138,6 +138,9 @@ impl<T: Real> Problem<'_, T> {
 
     /// Checks lengths, finiteness, symmetry of `P` and the order of every pair of bounds.
     /// `check_hessian = false` skips `P` (a warm re-solve that reuses its factorization).
+    // Inlined (with its passes), so that the solver's kernel `validate` compiles them for
+    // the solve's instruction set (AVX2 took 2 to 2.6 % off the instructions of a solve).
+    #[inline(always)]
     pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
         let n = self.n;
         self.check_lengths()?;
@@ -164,6 +167,7 @@ pub(crate) fn check_len(field: Field, got: usize, expected: usize) -> Result<(),
     }
 }
 
+#[inline(always)]
 fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
     // `v * 0` is NaN exactly for an infinity or a NaN: one vectorisable pass first.
     let mut acc = [T::ZERO; 4];
@@ -194,6 +198,7 @@ fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
 /// that reads every entry once (4 x 4 blocks below the diagonal with their mirror images
 /// above it, row by row, so that no load is strided). `false` means "not shown here": the
 /// two exact checks then find and name the offending entry.
+#[inline(always)]
 fn hessian_fast_check<T: Real>(n: usize, p: &[T]) -> bool {
     // The largest entry and the sum of squared differences of mirrored entries: a NaN or
     // an infinity anywhere makes the sum NaN or infinite (the diagonal included, where
@@ -296,6 +301,7 @@ fn check_symmetric<T: Real>(n: usize, p: &[T]) -> Result<(), InputError> {
 }
 
 /// `lower[i] <= upper[i]`, no NaN, no `+inf` lower side, no `-inf` upper side.
+#[inline(always)]
 fn check_sides<T: Real>(
     lower_field: Field,
     upper_field: Field,

@@ -8,7 +8,7 @@ mod common;
 use common::{check_certificate, check_kkt, random_problem, Owned, Rng, Shape};
 use qp_dual::{
     Constraint, DynSolver, Field, FixedProblem, FixedSolver, InitialActiveSet, InputErrorKind,
-    Problem, SolveError, Status, WarmStart,
+    Problem, SimdLevel, SolveError, Status, WarmStart,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -214,15 +214,60 @@ fn base() -> Owned {
     }
 }
 
+/// The solver validates inside its kernels, compiled for each instruction set: every level
+/// must name the same error.
+const LEVELS: [SimdLevel; 3] = [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512];
+
 fn expect_invalid(owned: &Owned, field: Field, index: usize, kind: InputErrorKind) {
-    let mut s = DynSolver::new(4, 4, 4);
-    match s.solve(&owned.as_problem()) {
-        Err(SolveError::InvalidInput(e)) => {
-            assert_eq!((e.field, e.index, e.kind), (field, index, kind), "{e}");
-            // The message names the array.
-            assert!(e.to_string().contains(field.name()), "{e}");
+    let mut s = DynSolver::new(owned.n.max(4), 4, 4);
+    for simd in LEVELS {
+        s.settings.simd = simd;
+        match s.solve(&owned.as_problem()) {
+            Err(SolveError::InvalidInput(e)) => {
+                assert_eq!(
+                    (e.field, e.index, e.kind),
+                    (field, index, kind),
+                    "{simd:?}: {e}"
+                );
+                // The message names the array.
+                assert!(e.to_string().contains(field.name()), "{e}");
+            }
+            other => panic!("{simd:?}: expected invalid input, got {other:?}"),
         }
-        other => panic!("expected invalid input, got {other:?}"),
+    }
+}
+
+/// A NaN or a broken mirror at any entry of a `P` of 9 variables (two 4 x 4 blocks of the
+/// one-pass check and a remainder row) is found and named on every instruction set.
+#[test]
+fn every_entry_of_p_is_validated_on_every_instruction_set() {
+    let n = 9;
+    let mut base = Owned {
+        n,
+        p: eye(n),
+        q: vec![1.0; n],
+        ..Owned::default()
+    };
+    for i in 0..n {
+        for j in 0..i {
+            let v = 0.01 * (i + 2 * j) as f64;
+            base.p[i * n + j] = v;
+            base.p[j * n + i] = v;
+        }
+    }
+    base.as_problem().validate(true).unwrap();
+    for at in 0..n * n {
+        let mut o = base.clone();
+        o.p[at] = f64::NAN;
+        expect_invalid(&o, Field::P, at, InputErrorKind::NotFinite);
+        let (i, j) = (at / n, at % n);
+        if i != j {
+            let mut o = base.clone();
+            o.p[at] += 0.5;
+            // Named at the entry below the diagonal of the pair.
+            let named = i.max(j) * n + i.min(j);
+            expect_invalid(&o, Field::P, named, InputErrorKind::NotSymmetric);
+        }
     }
 }
 
