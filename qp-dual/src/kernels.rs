@@ -690,7 +690,7 @@ pub(crate) mod imp {
         let first = |f: &[T]| f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
         let start = first(f0).min(first(f1));
         // The block proved inside a row once, and the rows taken off the front one at a
-        // time: the loop then indexes nothing (the checks were a third of its
+        // time: the loop then indexes nothing (on MO the checks were a sixth of its
         // instructions), and no `chunks_exact` divides by the stride.
         let count = f0.len().min(f1.len());
         assert!(j0 + len <= stride);
