@@ -7,7 +7,7 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use common::{random_problem, Rng, Shape};
+use common::{random_problem, Rng, Shape, LEVELS};
 use qp_dual::{DynSolver, FixedProblem, FixedSolver, InitialActiveSet, WarmStart};
 
 struct Counting;
@@ -91,7 +91,7 @@ fn solves_allocate_nothing() {
 /// The same in single precision, on every dispatch level.
 #[test]
 fn f32_solves_allocate_nothing() {
-    use qp_dual::{DenseProblem, SimdLevel};
+    use qp_dual::DenseProblem;
     let mut rng = Rng(2);
     let s = Shape {
         n: 12,
@@ -115,7 +115,7 @@ fn f32_solves_allocate_nothing() {
     };
     let mut solved = 0;
     let count = allocations_during(|| {
-        for simd in [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512] {
+        for simd in LEVELS {
             fixed_solver.settings.simd = simd;
             dyn_solver.settings.simd = simd;
             for (qp, o) in fixed.iter().zip(&problems) {

@@ -5,10 +5,10 @@
 
 mod common;
 
-use common::{check_certificate, check_kkt, random_problem, Owned, Rng, Shape};
+use common::{check_certificate, check_kkt, random_problem, Owned, Rng, Shape, LEVELS};
 use qp_dual::{
     Constraint, DynSolver, Field, FixedProblem, FixedSolver, InitialActiveSet, InputErrorKind,
-    Problem, SimdLevel, SolveError, Status, WarmStart,
+    Problem, SolveError, Status, WarmStart,
 };
 
 const INF: f64 = f64::INFINITY;
@@ -216,8 +216,6 @@ fn base() -> Owned {
 
 /// The solver validates inside its kernels, compiled for each instruction set: every level
 /// must name the same error.
-const LEVELS: [SimdLevel; 3] = [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512];
-
 fn expect_invalid(owned: &Owned, field: Field, index: usize, kind: InputErrorKind) {
     let mut s = DynSolver::new(owned.n.max(4), 4, 4);
     for simd in LEVELS {

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{check_kkt, objective, objective_gap_bound, random_problem, Rng, Shape};
+use common::{check_kkt, objective, objective_gap_bound, random_problem, Rng, Shape, LEVELS};
 use proptest::prelude::*;
 use qp_dual::{DynSolver, SimdLevel};
 
@@ -35,11 +35,7 @@ fn shape() -> impl Strategy<Value = (u64, Shape)> {
 }
 
 fn level() -> impl Strategy<Value = SimdLevel> {
-    prop_oneof![
-        Just(SimdLevel::Portable),
-        Just(SimdLevel::Avx2),
-        Just(SimdLevel::Avx512)
-    ]
+    proptest::sample::select(LEVELS.to_vec())
 }
 
 proptest! {
@@ -120,7 +116,7 @@ fn drift_off_an_ill_conditioned_vertex_is_corrected_not_called_infeasible() {
     };
     let (owned, x0) = random_problem(&mut Rng(3175371509130192141), s);
     let prob = owned.as_problem();
-    for simd in [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512] {
+    for simd in LEVELS {
         let mut solver = DynSolver::new(s.n, s.me, s.mi);
         solver.settings.simd = simd;
         let sol = solver

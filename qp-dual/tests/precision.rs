@@ -5,7 +5,9 @@
 
 mod common;
 
-use common::{check_kkt_at, objective, plant, random_problem, Owned, Planted, Point, Rng, Shape};
+use common::{
+    check_kkt_at, objective, plant, random_problem, Owned, Planted, Point, Rng, Shape, LEVELS,
+};
 use proptest::prelude::*;
 use qp_dual::{
     DenseProblem, DynSolver, FixedProblem, FixedSolver, Inaccuracy, Settings, SimdLevel,
@@ -117,11 +119,7 @@ fn f32_reaches_its_tolerance_on_nearly_every_problem() {
 }
 
 fn level() -> impl Strategy<Value = SimdLevel> {
-    prop_oneof![
-        Just(SimdLevel::Portable),
-        Just(SimdLevel::Avx2),
-        Just(SimdLevel::Avx512)
-    ]
+    proptest::sample::select(LEVELS.to_vec())
 }
 
 proptest! {

@@ -2,7 +2,11 @@
 //! around a feasible point, and KKT / certificate checks written independently of the solver.
 #![allow(dead_code)]
 
-use qp_dual::{Problem, Solution, INFINITY_BOUND};
+use qp_dual::{Problem, SimdLevel, Solution, INFINITY_BOUND};
+
+/// Every dispatch level, to force each one through `Settings::simd` (a level the CPU lacks
+/// falls back to the best one below it).
+pub const LEVELS: [SimdLevel; 3] = [SimdLevel::Portable, SimdLevel::Avx2, SimdLevel::Avx512];
 
 /// Row-major owned problem data: the crate's own `DenseProblem`.
 #[cfg(feature = "alloc")]
