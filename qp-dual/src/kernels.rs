@@ -218,28 +218,6 @@ pub(crate) mod imp {
         T::vsum(s, T::vadd(s, a0, a1))
     }
 
-    /// `(a . x, b . x)` in one pass over `x`.
-    #[inline(always)]
-    fn dot2<S: Copy, T: Scalar + Lanes<S>>(s: S, a: &[T], b: &[T], x: &[T]) -> (T, T) {
-        let n = x.len().min(a.len()).min(b.len());
-        let (a, b, x) = (&a[..n], &b[..n], &x[..n]);
-        let w = T::WIDTH;
-        let (mut s0, mut s1) = (T::vzero(s), T::vzero(s));
-        let mut i = 0;
-        while i + w <= n {
-            let xv = load(s, x, i);
-            s0 = T::vmul_add(s, load(s, a, i), xv, s0);
-            s1 = T::vmul_add(s, load(s, b, i), xv, s1);
-            i += w;
-        }
-        if i < n {
-            let xv = T::vload_part(s, &x[i..]);
-            s0 = T::vmul_add(s, T::vload_part(s, &a[i..]), xv, s0);
-            s1 = T::vmul_add(s, T::vload_part(s, &b[i..]), xv, s1);
-        }
-        (T::vsum(s, s0), T::vsum(s, s1))
-    }
-
     /// `y += alpha x`.
     #[inline(always)]
     pub fn axpy<S: Copy, T: Scalar + Lanes<S>>(s: S, alpha: T, x: &[T], y: &mut [T]) {
@@ -414,11 +392,21 @@ pub(crate) mod imp {
         out: &mut [T],
     ) {
         let x = &x[..n];
-        let mut i = 0;
-        while i + 2 <= rows {
-            let (a, b) = dot2(s, &m[i * n..i * n + n], &m[(i + 1) * n..(i + 2) * n], x);
-            out[i] = a;
-            out[i + 1] = b;
+        let out = &mut out[..rows];
+        if n == 0 {
+            out.fill(T::ZERO);
+            return;
+        }
+        // Four rows at a time (each vector of `x` loaded once for them), then a pair.
+        let mut quads = m[..rows * n].chunks_exact(4 * n);
+        for (quad, o) in (&mut quads).zip(out.chunks_exact_mut(4)) {
+            let r: [&[T]; 4] = core::array::from_fn(|k| &quad[k * n..]);
+            o.copy_from_slice(&dots::<S, T, 4>(s, r, x));
+        }
+        let mut i = rows / 4 * 4;
+        if i + 2 <= rows {
+            let pair = [&m[i * n..], &m[(i + 1) * n..]];
+            (out[i], out[i + 1]) = dots::<S, T, 2>(s, pair, x).into();
             i += 2;
         }
         if i < rows {
@@ -437,25 +425,58 @@ pub(crate) mod imp {
         out_abs: &mut [T],
     ) {
         let x = &x[..n];
-        let w = T::WIDTH;
-        for i in 0..rows {
-            let row = &m[i * n..i * n + n];
-            let (mut sum, mut abs) = (T::vzero(s), T::vzero(s));
-            let mut j = 0;
-            while j + w <= n {
-                let t = T::vmul(s, load(s, row, j), load(s, x, j));
-                sum = T::vadd(s, sum, t);
-                abs = T::vadd(s, abs, T::vabs(s, t));
-                j += w;
-            }
-            if j < n {
-                let t = T::vmul(s, T::vload_part(s, &row[j..]), T::vload_part(s, &x[j..]));
-                sum = T::vadd(s, sum, t);
-                abs = T::vadd(s, abs, T::vabs(s, t));
-            }
-            out[i] = T::vsum(s, sum);
-            out_abs[i] = T::vsum(s, abs);
+        let (out, out_abs) = (&mut out[..rows], &mut out_abs[..rows]);
+        if n == 0 {
+            out.fill(T::ZERO);
+            out_abs.fill(T::ZERO);
+            return;
         }
+        // Four rows at a time, so that each vector of `x` is loaded once for them.
+        let mut quads = m[..rows * n].chunks_exact(4 * n);
+        for (i, quad) in (&mut quads).enumerate() {
+            let r: [&[T]; 4] = core::array::from_fn(|k| &quad[k * n..]);
+            for (k, (a, b)) in dot_abs::<S, T, 4>(s, r, x).into_iter().enumerate() {
+                (out[4 * i + k], out_abs[4 * i + k]) = (a, b);
+            }
+        }
+        for i in rows / 4 * 4..rows {
+            let [(a, b)] = dot_abs::<S, T, 1>(s, [&m[i * n..]], x);
+            (out[i], out_abs[i]) = (a, b);
+        }
+    }
+
+    /// `(r . x, sum_j |r_j x_j|)` for each of the `R` rows `r` (each at least `x.len()`
+    /// long), in one pass over `x`.
+    #[inline(always)]
+    fn dot_abs<S: Copy, T: Scalar + Lanes<S>, const R: usize>(
+        s: S,
+        rows: [&[T]; R],
+        x: &[T],
+    ) -> [(T, T); R] {
+        let n = x.len();
+        let rows = rows.map(|r| &r[..n]);
+        let w = T::WIDTH;
+        let mut sum = [T::vzero(s); R];
+        let mut abs = [T::vzero(s); R];
+        let mut add = |k: usize, t: V<S, T>| {
+            sum[k] = T::vadd(s, sum[k], t);
+            abs[k] = T::vadd(s, abs[k], T::vabs(s, t));
+        };
+        let mut j = 0;
+        while j + w <= n {
+            let xv = load(s, x, j);
+            for (k, r) in rows.iter().enumerate() {
+                add(k, T::vmul(s, load(s, r, j), xv));
+            }
+            j += w;
+        }
+        if j < n {
+            let xv = T::vload_part(s, &x[j..]);
+            for (k, r) in rows.iter().enumerate() {
+                add(k, T::vmul(s, T::vload_part(s, &r[j..]), xv));
+            }
+        }
+        core::array::from_fn(|k| (T::vsum(s, sum[k]), T::vsum(s, abs[k])))
     }
 
     #[inline(always)]
@@ -867,6 +888,8 @@ pub(crate) mod imp {
         x: &[T],
     ) -> [T; R] {
         let n = x.len();
+        // (Cut to `n` once: no bounds check per vector.)
+        let rows = rows.map(|r| &r[..n]);
         let w = T::WIDTH;
         let mut acc = [T::vzero(s); R];
         let mut i = 0;

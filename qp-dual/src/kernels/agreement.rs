@@ -226,6 +226,25 @@ fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> 
 }
 both!(row_norms_and_matrix_vector_products, products);
 
+/// Rows of no entries (a problem with no variables) have products 0, whatever the number of
+/// rows: the four-row blocks must not skip any.
+#[test]
+fn products_of_empty_rows_are_zero() {
+    for k in isas() {
+        for rows in 0..10 {
+            let (mut out, mut out_abs) = (vec![f64::NAN; rows], vec![f64::NAN; rows]);
+            k.gemv(&[], 0, rows, &[], &mut out);
+            assert!(out.iter().all(|&v| v == 0.0), "gemv, {rows} rows: {out:?}");
+            out.fill(f64::NAN);
+            k.gemv_abs(&[], 0, rows, &[], &mut out, &mut out_abs);
+            assert!(
+                out.iter().chain(&out_abs).all(|&v| v == 0.0),
+                "gemv_abs, {rows} rows"
+            );
+        }
+    }
+}
+
 /// A random symmetric positive definite `n x n` (row-major) with condition about 1e2,
 /// with an exact zero block when `n > 6` (the structure the kernels skip).
 fn spd<T: Real>(n: usize, rng: &mut Rng) -> Vec<T> {
