@@ -489,29 +489,64 @@ pub(crate) mod imp {
         out_abs: &mut [T],
     ) {
         let (out, out_abs) = (&mut out[..n], &mut out_abs[..n]);
-        let w = T::WIDTH;
+        // The rows with `y_k != 0`, four at a time: `out` and `out_abs` are loaded and stored
+        // once for the four, whose terms are added in row order (the sums of one row at a
+        // time).
+        let mut group: [(T, &[T]); 4] = [(T::ZERO, &[]); 4];
+        let mut g = 0;
         for (k, &yk) in y.iter().enumerate() {
             if yk == T::ZERO {
                 continue;
             }
-            let row = &m[k * n..k * n + n];
-            let yv = T::vsplat(s, yk);
-            let mut j = 0;
-            while j + w <= n {
-                let t = T::vmul(s, yv, load(s, row, j));
-                let o = T::vadd(s, load(s, out, j), t);
-                T::vstore(s, &mut out[j..], o);
-                let a = T::vadd(s, load(s, out_abs, j), T::vabs(s, t));
-                T::vstore(s, &mut out_abs[j..], a);
-                j += w;
+            group[g] = (yk, &m[k * n..k * n + n]);
+            g += 1;
+            if g == 4 {
+                add_scaled_rows(s, group, out, out_abs);
+                g = 0;
             }
-            if j < n {
-                let t = T::vmul(s, yv, T::vload_part(s, &row[j..]));
-                let o = T::vadd(s, T::vload_part(s, &out[j..]), t);
-                T::vstore_part(s, &mut out[j..], o);
-                let a = T::vadd(s, T::vload_part(s, &out_abs[j..]), T::vabs(s, t));
-                T::vstore_part(s, &mut out_abs[j..], a);
+        }
+        match g {
+            1 => add_scaled_rows(s, [group[0]], out, out_abs),
+            2 => add_scaled_rows(s, [group[0], group[1]], out, out_abs),
+            3 => add_scaled_rows(s, [group[0], group[1], group[2]], out, out_abs),
+            _ => {}
+        }
+    }
+
+    /// `out += y_k r_k` and `out_abs += |y_k r_k|` for the `R` pairs `(y_k, r_k)`, in order
+    /// (each row at least `out.len()` long).
+    #[inline(always)]
+    fn add_scaled_rows<S: Copy, T: Scalar + Lanes<S>, const R: usize>(
+        s: S,
+        rows: [(T, &[T]); R],
+        out: &mut [T],
+        out_abs: &mut [T],
+    ) {
+        let n = out.len();
+        let out_abs = &mut out_abs[..n];
+        let rows = rows.map(|(y, r)| (T::vsplat(s, y), &r[..n]));
+        let w = T::WIDTH;
+        let mut j = 0;
+        while j + w <= n {
+            let (mut o, mut a) = (load(s, out, j), load(s, out_abs, j));
+            for (yv, r) in &rows {
+                let t = T::vmul(s, *yv, load(s, r, j));
+                o = T::vadd(s, o, t);
+                a = T::vadd(s, a, T::vabs(s, t));
             }
+            T::vstore(s, &mut out[j..], o);
+            T::vstore(s, &mut out_abs[j..], a);
+            j += w;
+        }
+        if j < n {
+            let (mut o, mut a) = (T::vload_part(s, &out[j..]), T::vload_part(s, &out_abs[j..]));
+            for (yv, r) in &rows {
+                let t = T::vmul(s, *yv, T::vload_part(s, &r[j..]));
+                o = T::vadd(s, o, t);
+                a = T::vadd(s, a, T::vabs(s, t));
+            }
+            T::vstore_part(s, &mut out[j..], o);
+            T::vstore_part(s, &mut out_abs[j..], a);
         }
     }
 
