@@ -1316,13 +1316,18 @@ pub(crate) mod imp {
         // The next column to be pivoted on, if it is in this block, is also written out in
         // scalar (rows first..), computed from the values before the vector store: reading it
         // back from `b` right after the store would wait on the store.
+        // (The lane taken from its vector in registers: stored through an array on the
+        // stack, the array's zeroing was a call to `memset`, 60 instructions.)
         let mut t_next = T::ZERO;
         let next_lane = match next {
             Some((c, _)) if (j0..j0 + len).contains(&c) => {
-                let mut lanes = [T::ZERO; 8 * QR_BLOCK * 2];
-                T::vstore_block::<NV, false>(s, &mut lanes[..len], mask, &wt);
-                t_next = lanes[c - j0];
-                Some(c - j0)
+                let k = c - j0;
+                for (t, v) in wt.iter().enumerate() {
+                    if t == k / w {
+                        t_next = T::vfirst(s, T::vbroadcast_lane(s, *v, k % w));
+                    }
+                }
+                Some(k)
             }
             _ => None,
         };
@@ -1557,7 +1562,14 @@ pub(crate) mod imp {
     /// `sb >= m` (its padding zeroed): four rows of `A` at a time, each row of `B` written
     /// once per four (a column at a time took twice the instructions).
     #[inline(always)]
-    fn transpose_into<T: Scalar>(a: &[T], n: usize, m: usize, b: &mut [T], sb: usize) {
+    fn transpose_into<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        a: &[T],
+        n: usize,
+        m: usize,
+        b: &mut [T],
+        sb: usize,
+    ) {
         let row = |c: usize| &a[c * n..c * n + n];
         let mut c = 0;
         while c + 4 <= m {
@@ -1568,8 +1580,13 @@ pub(crate) mod imp {
             }
             c += 4;
         }
-        for brow in b.chunks_exact_mut(sb) {
-            brow[m..].fill(T::ZERO);
+        // The padding (fewer entries than a vector) by one masked store a row: `fill` was
+        // a call to `memset` a row.
+        if m < sb {
+            assert!(sb - m <= T::WIDTH);
+            for brow in b.chunks_exact_mut(sb) {
+                T::vstore_part(s, &mut brow[m..], T::vzero(s));
+            }
         }
         for c in c..m {
             for (brow, &v) in b.chunks_exact_mut(sb).zip(row(c)) {
@@ -1600,7 +1617,7 @@ pub(crate) mod imp {
         mut q: usize,
     ) -> usize {
         let b = &mut scratch[..n * sb];
-        transpose_into(a, n, m, b, sb);
+        transpose_into(s, a, n, m, b, sb);
         // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
         let nv_row = sb.div_ceil(T::WIDTH);
         let mut i = 0;
