@@ -409,6 +409,8 @@ pub(crate) mod imp {
             (out[i], out[i + 1]) = dots::<S, T, 2>(s, pair, x).into();
             i += 2;
         }
+        // A last row alone goes through `dot`, whose two accumulators overlap its adds (in
+        // the groups above the other rows do that); it also keeps its sum as before.
         if i < rows {
             out[i] = dot(s, &m[i * n..i * n + n], x);
         }
