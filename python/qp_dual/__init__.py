@@ -78,7 +78,8 @@ def solve(P, q, G=None, h=None, A=None, b=None, lb=None, ub=None, initvals=None,
     ``initvals`` is accepted for qpsolvers' signature and ignored: a dual method starts
     from the unconstrained minimum. ``settings`` are qp-dual's (``eps_abs``, ``eps_rel``,
     ``max_iterations``, ``verify``, ``dependency_tolerance``, ``pivot_tolerance``,
-    ``proximal``, ``max_proximal_steps``); ``verbose`` is accepted and ignored.
+    ``proximal``, ``max_proximal_steps``, ``normal_equations``); ``verbose`` is accepted
+    and ignored.
     """
     del initvals
     return _core.solve(

@@ -158,13 +158,16 @@ fn settings_from(dict: Option<&Bound<'_, PyDict>>) -> PyResult<Settings> {
                 s.max_iterations = value.extract().map_err(|_| bad("a count or None"))?
             }
             "verify" => s.verify = value.extract().map_err(|_| bad("a bool"))?,
+            "normal_equations" => {
+                s.normal_equations = value.extract().map_err(|_| bad("a bool"))?
+            }
             // qpsolvers passes it to every solver; qp-dual prints nothing either way.
             "verbose" => {}
             _ => {
                 return Err(value_error(format!(
                     "unknown setting {key:?}; qp-dual's settings are eps_abs, eps_rel, \
                      max_iterations, verify, dependency_tolerance, pivot_tolerance, proximal, \
-                     max_proximal_steps (and verbose, ignored)"
+                     max_proximal_steps, normal_equations (and verbose, ignored)"
                 )))
             }
         }

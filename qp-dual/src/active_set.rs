@@ -18,12 +18,19 @@
 //!
 //! One call of [`Work::solve`]:
 //! 1. factor `P` (unless reused);
-//! 2. add the equalities (the QR), then `x, lambda` by [`Work::solve_on_active_set`];
+//! 2. on a cold start ([`Settings::normal_equations`]), `x, lambda` of the equalities by
+//!    their normal equations ([`Work::equalities_by_normal`]): with `B = U^-T A'`, a
+//!    Cholesky of `B'B` instead of the QR of `B`. If no row is violated at that `x`, go to
+//!    step 6: the QR is never made. Otherwise the QR takes over `B` and the loop starts
+//!    from that `x` ([`Work::normal_to_qr`]);
+//! 3. else add the equalities (the QR), then `x, lambda` by [`Work::solve_on_active_set`];
 //!    skipped dependent equalities must hold there, or the problem is infeasible;
-//! 3. add a warm start's rows the same way, then drop any with a negative multiplier;
-//! 4. loop: [`Work::most_violated`] picks `p`; [`Work::step_direction`],
+//! 4. add a warm start's rows the same way, then drop any with a negative multiplier;
+//! 5. loop: [`Work::most_violated`] picks `p`; [`Work::step_direction`],
 //!    [`Work::step_length`], then [`Work::add_constraint`] or [`Work::drop_constraint`];
-//! 5. multipliers to the output convention, objective, KKT check ([`Work::finish`]).
+//! 6. multipliers to the output convention, objective, KKT check ([`Work::finish`]). A
+//!    solve that fails after step 2 is made again from step 3 (the normal equations square
+//!    the condition number; the QR does not).
 
 use crate::kernels::Kernels;
 use crate::problem::{has_lower, has_upper, Problem};
@@ -62,6 +69,9 @@ pub(crate) struct State<T> {
     pub finite_bounds: bool,
     /// Whether `j` holds `J_r` (false until an inequality first needs it: identity then).
     pub j_formed: bool,
+    /// Whether the last solve took `x` and the equalities' multipliers from their normal
+    /// equations ([`Settings::normal_equations`]) rather than from the QR.
+    pub by_normal_equations: bool,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -80,6 +90,7 @@ impl<T: Real> Default for State<T> {
             x_scale: T::ZERO,
             finite_bounds: false,
             j_formed: false,
+            by_normal_equations: false,
             dims: (0, 0, 0),
         }
     }
@@ -221,15 +232,41 @@ impl<T: Real> Work<'_, T> {
         self.state.proximal_steps = 0;
         self.state.n_active = 0;
         self.state.n_eq = 0;
+        self.state.by_normal_equations = false;
         if !reuse {
             self.factor(prob, settings)?;
         }
         self.reset(prob);
         let cap = settings.iteration_cap(n, prob.me(), prob.mi());
+        let result = self.attempt(prob, settings, warm.active_set, n_prev, cap, true);
+        if result.is_err() && self.state.by_normal_equations {
+            // Whatever failed after the normal equations (the final check, most likely, on
+            // a problem too ill-conditioned for them) is made again by the QR alone.
+            self.state.iterations = 0;
+            self.state.n_active = 0;
+            self.state.n_eq = 0;
+            self.state.by_normal_equations = false;
+            self.reset(prob);
+            return self.attempt(prob, settings, warm.active_set, n_prev, cap, false);
+        }
+        result
+    }
+
+    /// Phases 2-5, the normal equations allowed or not.
+    fn attempt(
+        &mut self,
+        prob: &Problem<T>,
+        settings: &Settings<T>,
+        initial: InitialActiveSet,
+        n_prev: usize,
+        cap: usize,
+        normal: bool,
+    ) -> Result<(), SolveError> {
         if self.state.shift == T::ZERO {
-            self.run(prob, settings, warm.active_set, n_prev, cap)?;
+            let normal = normal && settings.normal_equations;
+            self.run(prob, settings, initial, n_prev, cap, normal)?;
         } else {
-            self.proximal(prob, settings, warm.active_set, n_prev, cap)?;
+            self.proximal(prob, settings, initial, n_prev, cap)?;
         }
         self.finish(prob, settings)
     }
@@ -269,7 +306,8 @@ impl<T: Real> Work<'_, T> {
         Ok(())
     }
 
-    /// Phases 2-4: equalities, warm-start rows, the main loop.
+    /// Phases 2-4: equalities, warm-start rows, the main loop. With `normal`, the
+    /// equalities by their normal equations first when the warm start lists no other row.
     fn run(
         &mut self,
         prob: &Problem<T>,
@@ -277,24 +315,42 @@ impl<T: Real> Work<'_, T> {
         initial: InitialActiveSet,
         n_prev: usize,
         cap: usize,
+        normal: bool,
     ) -> Result<(), SolveError> {
-        self.add_equalities(prob, settings);
-        self.solve_on_active_set(prob);
-        self.check_skipped_equalities(prob, settings)?;
-
-        // Warm start rows, then drop those whose multiplier came out negative. Every add and
-        // drop counts toward the cap.
-        let mut added = false;
         let rows = match initial {
             InitialActiveSet::Empty => 0,
             InitialActiveSet::Previous => n_prev,
             InitialActiveSet::Given(list) => list.len(),
         };
+        let warm_row = |work: &Self, k: usize| match initial {
+            InitialActiveSet::Given(list) => list[k],
+            _ => work.prev_active[k],
+        };
+        let only_equalities =
+            (0..rows).all(|k| matches!(warm_row(self, k), Constraint::Equality(_)));
+        // Whether x and lambda already hold for the equalities on the QR's R.
+        let mut on_equalities = false;
+        if normal && only_equalities && self.equalities_by_normal(prob) {
+            if rows > 0 {
+                self.check_cap(cap)?;
+            }
+            if self.most_violated(prob, settings).is_none() {
+                return Ok(());
+            }
+            on_equalities = self.normal_to_qr(prob, settings);
+        } else {
+            self.add_equalities(prob, settings, false);
+        }
+        if !on_equalities {
+            self.solve_on_active_set(prob);
+            self.check_skipped_equalities(prob, settings)?;
+        }
+
+        // Warm start rows, then drop those whose multiplier came out negative. Every add and
+        // drop counts toward the cap.
+        let mut added = false;
         for k in 0..rows {
-            let c = match initial {
-                InitialActiveSet::Given(list) => list[k],
-                _ => self.prev_active[k],
-            };
+            let c = warm_row(self, k);
             self.check_cap(cap)?;
             added |= self.add_warm_row(prob, settings, c);
         }
@@ -361,13 +417,20 @@ impl<T: Real> Work<'_, T> {
                 ..*prob
             };
             result = if step == 0 {
-                self.run(&shifted, settings, initial, n_prev, cap)
+                self.run(&shifted, settings, initial, n_prev, cap, false)
             } else {
                 let k = self.state.n_active;
                 self.prev_active[..k].copy_from_slice(&self.active[..k]);
                 self.state.n_active = 0;
                 self.reset(&shifted);
-                self.run(&shifted, settings, InitialActiveSet::Previous, k, cap)
+                self.run(
+                    &shifted,
+                    settings,
+                    InitialActiveSet::Previous,
+                    k,
+                    cap,
+                    false,
+                )
             };
             self.state.proximal_steps = step + 1;
             if result.is_err() {
@@ -823,7 +886,8 @@ impl<T: Real> Work<'_, T> {
     /// one-at-a-time adds would build, at lower cost). A row whose part outside the span of
     /// the rows before it is below `dependency_tolerance` of its length is skipped (flagged,
     /// checked for consistency afterwards).
-    fn add_equalities(&mut self, prob: &Problem<T>, settings: &Settings<T>) {
+    /// With `b_formed`, `U^-T A'` is already in `j`, left by [`Work::equalities_by_normal`].
+    fn add_equalities(&mut self, prob: &Problem<T>, settings: &Settings<T>, b_formed: bool) {
         let n = self.n;
         let me = prob.me();
         let q = self.k.equality_qr(
@@ -837,6 +901,7 @@ impl<T: Real> Work<'_, T> {
             self.j,
             self.tmp,
             self.d,
+            b_formed,
         );
         let mut k = 0;
         for i in 0..me {
@@ -854,6 +919,62 @@ impl<T: Real> Work<'_, T> {
         self.state.n_eq = q;
         self.state.j_formed = false;
         self.build_reflectors();
+    }
+
+    /// Phase 1 by the normal equations ([`Kernels::equality_normal`]): `x` and the
+    /// multipliers of all `1 <= me <= n` equalities, with no `R` made. False (nothing
+    /// changed but the scratch) when the kernel declines: nearly dependent rows, left to the
+    /// QR's own test.
+    fn equalities_by_normal(&mut self, prob: &Problem<T>) -> bool {
+        let (n, me) = (self.n, prob.me());
+        if me == 0 || me > n {
+            return false;
+        }
+        let solved = self.k.equality_normal(
+            self.chol,
+            n,
+            prob.a,
+            &prob.b[..me],
+            prob.q,
+            T::EPSILON.sqrt(),
+            self.j,
+            self.r,
+            self.lambda,
+            self.x,
+            self.tmp,
+            self.d,
+        );
+        if !solved {
+            return false;
+        }
+        for i in 0..me {
+            self.active[i] = Constraint::Equality(i);
+            self.eq_flags[i] |= LOWER | UPPER;
+        }
+        self.state.iterations += me;
+        self.state.n_active = me;
+        self.state.n_eq = me;
+        self.state.j_formed = false;
+        self.state.by_normal_equations = true;
+        true
+    }
+
+    /// After [`Work::equalities_by_normal`], when a row is violated: the QR of the `B` it
+    /// left, for the loop. `x` and the multipliers stay; true if the QR kept every row
+    /// (else its own solve on the rows it kept must follow).
+    fn normal_to_qr(&mut self, prob: &Problem<T>, settings: &Settings<T>) -> bool {
+        let me = prob.me();
+        self.state.iterations -= me;
+        self.eq_flags[..me].fill(0);
+        self.dual_step[..me].copy_from_slice(&self.lambda[..me]);
+        self.add_equalities(prob, settings, true);
+        if self.state.n_eq == me {
+            self.lambda[..me].copy_from_slice(&self.dual_step[..me]);
+            true
+        } else {
+            self.state.by_normal_equations = false;
+            false
+        }
     }
 
     /// The equality reflectors as whole rows, for [`Kernels::apply_reflectors`]: row `k` is

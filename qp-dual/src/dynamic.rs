@@ -109,3 +109,191 @@ impl<T: Real> DynSolver<T> {
         Ok(())
     }
 }
+
+// The equality phase's two ways (`Settings::normal_equations`): which one a solve took is
+// read from the workspace's state, so these tests live beside the solver.
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use crate::status::{Constraint, InitialActiveSet};
+    use std::vec::Vec;
+
+    struct Lcg(u64);
+
+    impl Lcg {
+        /// Uniform in [-1, 1).
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+
+        fn vec(&mut self, len: usize) -> Vec<f64> {
+            (0..len).map(|_| self.next()).collect()
+        }
+    }
+
+    /// A strictly convex `P` (diagonally dominant), `q`, and `me` rows kept well apart.
+    fn data(rng: &mut Lcg, n: usize, me: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut p = std::vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..i {
+                let v = 0.3 * rng.next();
+                p[i * n + j] = v;
+                p[j * n + i] = v;
+            }
+            p[i * n + i] = n as f64;
+        }
+        let mut a = rng.vec(me * n);
+        for c in 0..me {
+            a[c * n + c] += 3.0;
+        }
+        (p, rng.vec(n), a, rng.vec(me))
+    }
+
+    /// `|P x + q + A'y_eq + C'y_ineq|_inf`.
+    fn stationarity(prob: &Problem<f64>, sol: &Solution<f64>) -> f64 {
+        let n = prob.n;
+        (0..n)
+            .map(|i| {
+                let mut r = prob.q[i];
+                r += (0..n).map(|j| prob.p[i * n + j] * sol.x[j]).sum::<f64>();
+                r += (0..prob.me())
+                    .map(|k| prob.a[k * n + i] * sol.y_eq[k])
+                    .sum::<f64>();
+                r += (0..prob.mi())
+                    .map(|k| prob.c[k * n + i] * sol.y_ineq[k])
+                    .sum::<f64>();
+                r.abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn equalities_alone_end_on_the_normal_equations() {
+        let mut rng = Lcg(7);
+        for n in 1..=40usize {
+            for me in [1, n.div_ceil(2), n] {
+                let (p, q, a, b) = data(&mut rng, n, me);
+                let prob = Problem {
+                    n,
+                    p: &p,
+                    q: &q,
+                    a: &a,
+                    b: &b,
+                    ..Problem::EMPTY
+                };
+                let mut solver = DynSolver::new(n, me, 0);
+                let sol = solver.solve(&prob).unwrap();
+                assert_eq!(sol.iterations, me, "n {n} me {me}");
+                assert!(stationarity(&prob, &sol) < 1e-9, "n {n} me {me}");
+                for (k, &bk) in b.iter().enumerate() {
+                    let ax: f64 = (0..n).map(|j| a[k * n + j] * sol.x[j]).sum();
+                    assert!((ax - bk).abs() < 1e-10, "n {n} me {me}: row {k}");
+                }
+                assert!(solver.workspace.state.by_normal_equations, "n {n} me {me}");
+            }
+        }
+    }
+
+    #[test]
+    fn violated_rows_go_to_the_qr_from_the_normal_equations_answer() {
+        let mut rng = Lcg(11);
+        let (n, me, mi) = (26, 18, 8);
+        let (p, q, a, b) = data(&mut rng, n, me);
+        let c = rng.vec(mi * n);
+        // First every row far away (inactive), then every row's upper side just below its
+        // value at the equalities' solution (violated).
+        let (lo, far) = (std::vec![f64::NEG_INFINITY; mi], std::vec![1e6; mi]);
+        let base = Problem {
+            n,
+            p: &p,
+            q: &q,
+            a: &a,
+            b: &b,
+            c: &c,
+            l: &lo,
+            u: &far,
+            ..Problem::EMPTY
+        };
+        let mut solver = DynSolver::new(n, me, mi);
+        let x_eq = solver.solve(&base).unwrap().x.to_vec();
+        assert!(solver.workspace.state.by_normal_equations);
+        let near: Vec<f64> = (0..mi)
+            .map(|i| (0..n).map(|j| c[i * n + j] * x_eq[j]).sum::<f64>() - 0.1)
+            .collect();
+        let tight = Problem { u: &near, ..base };
+        for prob in [base, tight] {
+            let mut qr = DynSolver::new(n, me, mi);
+            qr.settings.normal_equations = false;
+            let want = qr.solve(&prob).unwrap();
+            let (iterations, active_set, x) =
+                (want.iterations, want.active_set.to_vec(), want.x.to_vec());
+            assert!(!qr.workspace.state.by_normal_equations);
+            let sol = solver.solve(&prob).unwrap();
+            assert_eq!(sol.iterations, iterations);
+            assert_eq!(sol.active_set, &active_set[..]);
+            for (got, w) in sol.x.iter().zip(&x) {
+                assert!((got - w).abs() < 1e-10, "{got} against {w}");
+            }
+            assert!(stationarity(&prob, &sol) < 1e-9);
+            assert!(solver.workspace.state.by_normal_equations);
+        }
+        // Some inequality is active in the tight problem.
+        assert!(solver.solution().active_set.len() > me);
+        // A warm start that lists an inequality goes to the QR.
+        let tight = Problem { u: &near, ..base };
+        let given = [Constraint::IneqUpper(0)];
+        let warm = WarmStart {
+            active_set: InitialActiveSet::Given(&given),
+            ..WarmStart::default()
+        };
+        solver.solve_warm(&tight, &warm).unwrap();
+        assert!(!solver.workspace.state.by_normal_equations);
+        // One that lists only the previous equalities and rows does too, after a solve that
+        // left an inequality active; after the base problem, the equalities alone: normal.
+        let previous = WarmStart {
+            active_set: InitialActiveSet::Previous,
+            ..WarmStart::default()
+        };
+        solver.solve_warm(&tight, &previous).unwrap();
+        assert!(!solver.workspace.state.by_normal_equations);
+        solver.solve(&base).unwrap();
+        solver.solve_warm(&base, &previous).unwrap();
+        assert!(solver.workspace.state.by_normal_equations);
+    }
+
+    #[test]
+    fn a_nearly_dependent_row_goes_to_the_qr_bit_for_bit() {
+        let mut rng = Lcg(5);
+        let (n, me) = (12, 6);
+        let (p, q, mut a, _) = data(&mut rng, n, me);
+        // Row 5 is row 0 plus 1e-7 of noise: its part outside the others is 1e-7 of its
+        // length, kept by the QR (above its 1e-10) but not by the normal equations.
+        for j in 0..n {
+            a[5 * n + j] = a[j] + 1e-7 * rng.next();
+        }
+        let x0 = rng.vec(n);
+        let b: Vec<f64> = (0..me)
+            .map(|k| (0..n).map(|j| a[k * n + j] * x0[j]).sum())
+            .collect();
+        let prob = Problem {
+            n,
+            p: &p,
+            q: &q,
+            a: &a,
+            b: &b,
+            ..Problem::EMPTY
+        };
+        let mut solver = DynSolver::new(n, me, 0);
+        let got = solver.solve(&prob).unwrap().x.to_vec();
+        assert!(!solver.workspace.state.by_normal_equations);
+        solver.settings.normal_equations = false;
+        let want = solver.solve(&prob).unwrap();
+        assert_eq!(got, want.x);
+        assert_eq!(want.active_set.len(), me);
+    }
+}

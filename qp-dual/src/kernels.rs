@@ -139,7 +139,9 @@ kernels! {
     /// with the rows that depend on the ones before them (part outside their span below
     /// `dependency` of their length) skipped. Writes `R` and the reflectors into `r` and
     /// `tau`, marks each row of `a` in `accepted` (true: a column of `R`), and returns their
-    /// number. `scratch` (`n * n`), `norms` and `tails` (`n` each) are workspace.
+    /// number. `scratch` (`n * n`), `norms` and `tails` (`n` each) are workspace. With
+    /// `b_formed`, `B` is already in `scratch`, left there by [`Kernels::equality_normal`]
+    /// for the same `a`.
     fn equality_qr<'a>(
         u: &'a [T],
         n: usize,
@@ -151,7 +153,31 @@ kernels! {
         scratch: &'a mut [T],
         norms: &'a mut [T],
         tails: &'a mut [T],
+        b_formed: bool,
     ) -> usize;
+    /// The equality phase by the normal equations, for `1 <= me <= n` rows `a` (`me =
+    /// b.len()`): `B = U^-T A'` into `scratch` (as [`Kernels::equality_qr`] lays it out, so
+    /// that the QR can take it over), `S = B'B` and its Cholesky factor into `gram` (stride
+    /// `me`), then `lambda = S^-1 (b + B'g)` and `x = U^-1 (B lambda - g)` with `g = U^-T q`:
+    /// the minimiser on the equalities and their multipliers (`Px + q = A'lambda`,
+    /// `Ax = b`). Returns false, with `x` and `lambda` meaningless, when a pivot of `S`
+    /// keeps no more than `tolerance` of its diagonal entry (a row nearly dependent on the
+    /// rows before it, or entries near underflow). `tmp` and `diag` (`n` each) are
+    /// workspace.
+    fn equality_normal<'a>(
+        u: &'a [T],
+        n: usize,
+        a: &'a [T],
+        b: &'a [T],
+        q: &'a [T],
+        tolerance: T,
+        scratch: &'a mut [T],
+        gram: &'a mut [T],
+        lambda: &'a mut [T],
+        x: &'a mut [T],
+        tmp: &'a mut [T],
+        diag: &'a mut [T],
+    ) -> bool;
     /// `v <- Q' v` for the first `count` reflectors (`H_{count-1} ... H_0 v`), the rows of
     /// `y` (stride `n`; row `k` is `(0, .., 0, 1, w_k)`: `Work::build_reflectors`).
     fn apply_reflectors<'a>(y: &'a [T], n: usize, tau: &'a [T], count: usize, v: &'a mut [T]) -> ();
@@ -879,6 +905,20 @@ pub(crate) mod imp {
         }
         let tol = tolerance * max_diag;
         u.copy_from_slice(p);
+        cholesky_in_place(s, u, n, shift, tol, max_diag)
+    }
+
+    /// The Cholesky factorization of the `n x n` matrix in `u` (its upper triangle read),
+    /// in place; a pivot not above `tol` (or `max_diag == 0`) fails (see [`cholesky`]).
+    #[inline(always)]
+    fn cholesky_in_place<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &mut [T],
+        n: usize,
+        shift: T,
+        tol: T,
+        max_diag: T,
+    ) -> Result<(), (usize, T)> {
         // Row by row (left-looking, "up-looking"): row i of U is P's row i minus the
         // contributions of the rows above it, accumulated in registers a block at a time,
         // then scaled by its pivot; its transpose goes into column i of L. Rows go in pairs
@@ -1505,6 +1545,7 @@ pub(crate) mod imp {
         scratch: &mut [T],
         norms: &mut [T],
         tails: &mut [T],
+        b_formed: bool,
     ) -> usize {
         let me = accepted.len();
         accepted.fill(false);
@@ -1518,7 +1559,9 @@ pub(crate) mod imp {
             // or stores then.
             let padded = m.next_multiple_of(T::WIDTH);
             let rows = &a[next * n..(next + m) * n];
-            q = if (n + 1) * padded <= scratch.len() {
+            // (`B` left by the normal equations is the first batch's: `me <= n` rows.)
+            let formed = b_formed && next == 0;
+            q = if padded_fits(n, padded) {
                 // The padded tails (one per column of B) after B in the scratch.
                 let (b, padded_tails) = scratch.split_at_mut(n * padded);
                 equality_batch::<S, T, true>(
@@ -1536,6 +1579,7 @@ pub(crate) mod imp {
                     norms,
                     padded_tails,
                     q,
+                    formed,
                 )
             } else {
                 equality_batch::<S, T, false>(
@@ -1553,6 +1597,7 @@ pub(crate) mod imp {
                     norms,
                     tails,
                     q,
+                    formed,
                 )
             };
             next += m;
@@ -1597,6 +1642,46 @@ pub(crate) mod imp {
         }
     }
 
+    /// Whether the scratch has room for `B`'s rows padded to `padded` entries and their
+    /// padded tails. Decided from `n` alone, not from the scratch's length: a `DynSolver`'s
+    /// workspace may be larger than `n * n`, and both front-ends must take the same way.
+    #[inline(always)]
+    fn padded_fits(n: usize, padded: usize) -> bool {
+        (n + 1) * padded <= n * n
+    }
+
+    /// `B = U^-T A'` for the `m` rows `a`, into the row-major `b` (`n` rows, stride `sb`).
+    #[inline(always)]
+    fn form_b<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
+        s: S,
+        u: &[T],
+        n: usize,
+        a: &[T],
+        m: usize,
+        sb: usize,
+        b: &mut [T],
+    ) {
+        transpose_into(s, a, n, m, b, sb);
+        // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
+        let nv_row = sb.div_ceil(T::WIDTH);
+        let mut i = 0;
+        while i < n {
+            if i + 1 < n && nv_row <= PAIR.min(qr_block(FULL)) {
+                by_qr_width!(FULL, nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
+                i += 2;
+            } else {
+                for (nv, j0, len) in blocks::<S, T, FULL>(0, sb) {
+                    by_qr_width!(
+                        FULL,
+                        nv,
+                        trsm_block::<S, T, FULL>(s, u, n, b, sb, i, j0, len)
+                    );
+                }
+                i += 1;
+            }
+        }
+    }
+
     /// One batch of `m` equality rows `a` (row-major, `m x n`) onto the `q` columns of R
     /// made so far; returns the new number of columns. `B = U^-T A'` is kept row-major with
     /// stride `sb >= m` (the batch's right-hand sides side by side), so that the triangular
@@ -1617,26 +1702,11 @@ pub(crate) mod imp {
         norms: &mut [T],
         tails: &mut [T],
         mut q: usize,
+        b_formed: bool,
     ) -> usize {
         let b = &mut scratch[..n * sb];
-        transpose_into(s, a, n, m, b, sb);
-        // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
-        let nv_row = sb.div_ceil(T::WIDTH);
-        let mut i = 0;
-        while i < n {
-            if i + 1 < n && nv_row <= PAIR.min(qr_block(FULL)) {
-                by_qr_width!(FULL, nv_row, trsm_pair::<S, T, FULL>(s, u, n, b, sb, i));
-                i += 2;
-            } else {
-                for (nv, j0, len) in blocks::<S, T, FULL>(0, sb) {
-                    by_qr_width!(
-                        FULL,
-                        nv,
-                        trsm_block::<S, T, FULL>(s, u, n, b, sb, i, j0, len)
-                    );
-                }
-                i += 1;
-            }
+        if !b_formed {
+            form_b::<S, T, FULL>(s, u, n, a, m, sb, b);
         }
         // The columns' lengths, for the dependency test; `tails` holds the sums of squares
         // of the rows from `q` on, until this batch's first reflector changes them.
@@ -1708,6 +1778,238 @@ pub(crate) mod imp {
             q += 1;
         }
         q
+    }
+
+    /// `false` as an identifier, for [`by_width!`]'s constant arguments.
+    const UNPADDED: bool = false;
+
+    #[inline(always)]
+    pub fn equality_normal<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        a: &[T],
+        b: &[T],
+        q: &[T],
+        tolerance: T,
+        scratch: &mut [T],
+        gram: &mut [T],
+        lambda: &mut [T],
+        x: &mut [T],
+        tmp: &mut [T],
+        diag: &mut [T],
+    ) -> bool {
+        let me = b.len();
+        if me == 0 || me > n {
+            return false;
+        }
+        // The layout of `equality_qr`'s first batch (`padded_fits` gives `sb < n` when it
+        // pads, so `lambda` has room for the padded row).
+        let padded = me.next_multiple_of(T::WIDTH);
+        let a = &a[..me * n];
+        let sb = if padded_fits(n, padded) {
+            form_b::<S, T, true>(s, u, n, a, me, padded, &mut scratch[..n * padded]);
+            padded
+        } else {
+            form_b::<S, T, false>(s, u, n, a, me, me, &mut scratch[..n * me]);
+            me
+        };
+        let bm = &scratch[..n * sb];
+        gram_upper(s, bm, n, sb, me, &mut gram[..me * me]);
+        normal_solve(s, u, n, b, q, tolerance, bm, sb, gram, lambda, x, tmp, diag)
+    }
+
+    /// The upper triangle of `S = B'B` (`me x me`, stride `me`) for the row-major `b`
+    /// (`n` rows, stride `sb`): an outer product per row of `B`, two rows of `S` a pass so
+    /// that each block of a row of `B` is loaded once for both.
+    #[inline(always)]
+    fn gram_upper<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        b: &[T],
+        n: usize,
+        sb: usize,
+        me: usize,
+        gram: &mut [T],
+    ) {
+        let mut c = 0;
+        while c < me {
+            let two = c + 1 < me;
+            // Rows of B where both columns are zero add nothing (leading zeros of `B` where
+            // `A` has them, `U^-T` being lower triangular).
+            let start = (0..n)
+                .position(|i| b[i * sb + c] != T::ZERO || (two && b[i * sb + c + 1] != T::ZERO))
+                .unwrap_or(n);
+            let mut j0 = c;
+            while j0 < me {
+                let (nv, len) = block::<S, T>(j0, me);
+                by_width!(
+                    nv,
+                    gram_rows::<S, T>(s, b, sb, start, n, c, two, j0, len, gram, me)
+                );
+                j0 += len;
+            }
+            c += 2;
+        }
+    }
+
+    /// `acc += f x` over a block. (A function, not a closure: closures do not inherit the
+    /// caller's target features.)
+    #[inline(always)]
+    fn add_block<S: Copy, T: Lanes<S>, const NV: usize>(
+        s: S,
+        acc: &mut [V<S, T>; NV],
+        f: T,
+        x: &[V<S, T>; NV],
+    ) {
+        let fv = T::vsplat(s, f);
+        for (a, xv) in acc.iter_mut().zip(x) {
+            *a = T::vmul_add(s, fv, *xv, *a);
+        }
+    }
+
+    /// Rows `c` and (if `two`) `c + 1` of `S = B'B`, columns `j0..j0 + len`: `sum_i B[i][c]
+    /// B[i][block]` over rows `from..n` of `B`. Up to two vectors, two sets of accumulators
+    /// take the rows in turn (their FMAs would otherwise wait on each other).
+    #[inline(always)]
+    fn gram_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        b: &[T],
+        sb: usize,
+        from: usize,
+        n: usize,
+        c: usize,
+        two: bool,
+        j0: usize,
+        len: usize,
+        gram: &mut [T],
+        me: usize,
+    ) {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, len - (NV - 1) * w);
+        assert!(j0 + len <= sb && c < sb && (!two || c + 1 < sb));
+        let mut acc0 = [T::vzero(s); NV];
+        let mut acc1 = [T::vzero(s); NV];
+        let mut other0 = [T::vzero(s); NV];
+        let mut other1 = [T::vzero(s); NV];
+        let pick = |row: &[T]| (row[c], if two { row[c + 1] } else { T::ZERO });
+        let rows = &b[from * sb..n * sb];
+        if NV <= 2 {
+            let mut pairs = rows.chunks_exact(2 * sb);
+            for pair in &mut pairs {
+                let (r0, r1) = pair.split_at(sb);
+                let x0 = load_block::<S, T, NV, false>(s, &r0[j0..j0 + len], mask);
+                let x1 = load_block::<S, T, NV, false>(s, &r1[j0..j0 + len], mask);
+                let (f0, f1) = pick(r0);
+                let (g0, g1) = pick(r1);
+                add_block::<S, T, NV>(s, &mut acc0, f0, &x0);
+                add_block::<S, T, NV>(s, &mut acc1, f1, &x0);
+                add_block::<S, T, NV>(s, &mut other0, g0, &x1);
+                add_block::<S, T, NV>(s, &mut other1, g1, &x1);
+            }
+            let last = pairs.remainder();
+            if !last.is_empty() {
+                let x0 = load_block::<S, T, NV, false>(s, &last[j0..j0 + len], mask);
+                let (f0, f1) = pick(last);
+                add_block::<S, T, NV>(s, &mut acc0, f0, &x0);
+                add_block::<S, T, NV>(s, &mut acc1, f1, &x0);
+            }
+            for t in 0..NV {
+                acc0[t] = T::vadd(s, acc0[t], other0[t]);
+                acc1[t] = T::vadd(s, acc1[t], other1[t]);
+            }
+        } else {
+            for row in rows.chunks_exact(sb) {
+                let x = load_block::<S, T, NV, false>(s, &row[j0..j0 + len], mask);
+                let (f0, f1) = pick(row);
+                add_block::<S, T, NV>(s, &mut acc0, f0, &x);
+                add_block::<S, T, NV>(s, &mut acc1, f1, &x);
+            }
+        }
+        store_block::<S, T, NV, false>(s, &mut gram[c * me + j0..c * me + j0 + len], mask, &acc0);
+        if two {
+            let row1 = &mut gram[(c + 1) * me + j0..(c + 1) * me + j0 + len];
+            store_block::<S, T, NV, false>(s, row1, mask, &acc1);
+        }
+    }
+
+    /// `out[j0..j0 + len] = sum_i v[i] B[i][block]` over the rows of `b` (stride `m`).
+    #[inline(always)]
+    fn weighted_rows_into<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const FULL: bool>(
+        s: S,
+        b: &[T],
+        m: usize,
+        v: &[T],
+        j0: usize,
+        len: usize,
+        out: &mut [T],
+    ) {
+        let mask = T::vmask(s, len - (NV - 1) * T::WIDTH);
+        let sums = weighted_rows::<S, T, NV, FULL>(s, b, m, 0, v, j0, len, mask);
+        store_block::<S, T, NV, FULL>(s, &mut out[j0..j0 + len], mask, &sums);
+    }
+
+    /// The normal equations' Cholesky, pivot test and solves on the `B` and `S = B'B` made
+    /// by [`equality_normal`] (one copy, for either layout of `B`).
+    #[inline(always)]
+    fn normal_solve<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        b: &[T],
+        q: &[T],
+        tolerance: T,
+        bm: &[T],
+        sb: usize,
+        gram: &mut [T],
+        lambda: &mut [T],
+        x: &mut [T],
+        tmp: &mut [T],
+        diag: &mut [T],
+    ) -> bool {
+        let me = b.len();
+        let gram = &mut gram[..me * me];
+        for c in 0..me {
+            diag[c] = gram[c * me + c];
+        }
+        // Only non-positive (or NaN) pivots fail here; the relative test follows.
+        if cholesky_in_place(s, gram, me, T::ZERO, T::ZERO, T::ONE).is_err() {
+            return false;
+        }
+        // The pivot of row c is its squared length outside the span of the rows before it;
+        // it must keep more than `tolerance` of the whole (`1 / inv^2` is the pivot).
+        for c in 0..me {
+            let inv = gram[c * me + c];
+            if !(tolerance * diag[c] * inv * inv < T::ONE) {
+                return false;
+            }
+        }
+        // g = U^-T q, in x.
+        x[..n].copy_from_slice(&q[..n]);
+        forward_solve(s, u, n, x, 0);
+        // lambda = S^-1 (b + B'g).
+        let mut j0 = 0;
+        while j0 < me {
+            let (nv, len) = block::<S, T>(j0, me);
+            by_width!(
+                nv,
+                weighted_rows_into::<S, T, UNPADDED>(s, bm, sb, &x[..n], j0, len, lambda)
+            );
+            j0 += len;
+        }
+        for (l, &bc) in lambda[..me].iter_mut().zip(b) {
+            *l += bc;
+        }
+        forward_solve(s, gram, me, lambda, 0);
+        backward_solve(s, gram, me, lambda);
+        // x = U^-1 (B lambda - g), lambda's padding zero for the padded rows of B.
+        lambda[me..sb].fill(T::ZERO);
+        gemv(s, bm, sb, n, &lambda[..sb], tmp);
+        for (t, &g) in tmp[..n].iter_mut().zip(&x[..n]) {
+            *t -= g;
+        }
+        backward_solve(s, u, n, tmp);
+        x[..n].copy_from_slice(&tmp[..n]);
+        true
     }
 
     /// Householder reflector `H = I - tau w w'` (with `w[0] = 1`) mapping `x` to
@@ -2073,6 +2375,7 @@ mod profile {
                 &mut scratch,
                 &mut norms,
                 &mut tails,
+                false,
             );
             assert_eq!(q, ME);
         });

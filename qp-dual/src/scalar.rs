@@ -33,6 +33,10 @@ pub trait Real: sealed::Sealed + Scalar + crate::simd::AllLanes {
     /// Default [`Settings::proximal`](crate::Settings::proximal): `1e-6` for `f64`, `1e-3`
     /// for `f32`.
     const DEFAULT_PROXIMAL: f64;
+    /// Default [`Settings::normal_equations`](crate::Settings::normal_equations): `true`
+    /// for `f64`, `false` for `f32` (whose 24 bits cannot spare the squared condition
+    /// number of the normal equations).
+    const DEFAULT_NORMAL_EQUATIONS: bool;
 }
 
 /// The arithmetic the algorithm needs of its scalar (the part of [`Real`] that kernels,
@@ -90,13 +94,14 @@ pub trait Scalar:
 
 macro_rules! real {
     ($t:ident, $sqrt:ident, $eps_abs:expr, $eps_rel:expr, $dep:expr, $pivot:expr,
-     $prox:expr) => {
+     $prox:expr, $normal:expr) => {
         impl Real for $t {
             const DEFAULT_EPS_ABS: f64 = $eps_abs;
             const DEFAULT_EPS_REL: f64 = $eps_rel;
             const DEFAULT_DEPENDENCY: f64 = $dep;
             const DEFAULT_PIVOT: f64 = $pivot;
             const DEFAULT_PROXIMAL: f64 = $prox;
+            const DEFAULT_NORMAL_EQUATIONS: bool = $normal;
         }
 
         impl Scalar for $t {
@@ -151,5 +156,5 @@ macro_rules! real {
     };
 }
 
-real!(f64, sqrt, 1e-12, 1e-9, 1e-10, 1e-12, 1e-6);
-real!(f32, sqrtf, 1e-7, 1e-5, 1e-5, 1e-6, 1e-3);
+real!(f64, sqrt, 1e-12, 1e-9, 1e-10, 1e-12, 1e-6, true);
+real!(f32, sqrtf, 1e-7, 1e-5, 1e-5, 1e-6, 1e-3, false);

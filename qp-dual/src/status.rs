@@ -474,6 +474,7 @@ impl core::error::Error for SolveError {
 /// | `dependency_tolerance` | 1e-10 | 1e-5 |
 /// | `pivot_tolerance` | 1e-12 | 1e-6 |
 /// | `proximal` | 1e-6 | 1e-3 |
+/// | `normal_equations` | true | false |
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings<T = f64> {
@@ -506,6 +507,16 @@ pub struct Settings<T = f64> {
     /// Which SIMD kernels to use. Default [`SimdLevel::Auto`]: the widest the CPU has.
     /// Every level runs the same algorithm; results differ only in rounding.
     pub simd: SimdLevel,
+    /// Try the equalities by their normal equations first (on a cold start, or a warm
+    /// start that lists only equalities): with `B = U^-T A'` (`P = U'U`),
+    /// `lambda = (B'B)^-1 (b + B'U^-T q)` and `x = U^-1 (B lambda - U^-T q)`, by a Cholesky
+    /// factorization of `B'B`. When no inequality is violated at that `x` the solve ends
+    /// there, without the Householder QR of `B`; otherwise the QR is made from the same `B`
+    /// and the loop starts from that `x`. Rows that are nearly dependent (a pivot of `B'B`
+    /// below `sqrt(eps)` of its diagonal entry) go to the QR, and a solve that fails after
+    /// the normal equations is made again by the QR alone. Default
+    /// [`Real::DEFAULT_NORMAL_EQUATIONS`]: `true` for `f64`, `false` for `f32`.
+    pub normal_equations: bool,
     scalar: PhantomData<fn() -> T>,
 }
 
@@ -521,6 +532,7 @@ impl<T: Real> Default for Settings<T> {
             max_proximal_steps: 500,
             verify: true,
             simd: SimdLevel::Auto,
+            normal_equations: T::DEFAULT_NORMAL_EQUATIONS,
             scalar: PhantomData,
         }
     }

@@ -612,6 +612,22 @@ fn non_finite_output_is_null() {
 }
 
 #[test]
+fn numbers_are_read_to_the_nearest_double() {
+    // Two neighbouring doubles (one unit in the last place apart), each written in its
+    // shortest form: a fast decimal reader (serde_json without `float_roundtrip`) reads the
+    // first as the second.
+    let values = [0.44444432854652405, 0.4444443285465241];
+    let text = format!(
+        r#"{{"n": 2, "P": [[1, 0], [0, 1]], "q": [{:?}, {:?}]}}"#,
+        values[0], values[1]
+    );
+    let doc = qp_dual::json::parse_str(&text).unwrap();
+    let problems = doc.problems();
+    let problem = problems[0].problem.as_ref().unwrap();
+    assert_eq!(problem.q, values);
+}
+
+#[test]
 fn equalities_need_both_a_and_b() {
     for (text, key) in [
         (

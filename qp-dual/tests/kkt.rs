@@ -42,21 +42,26 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400)))]
 
     #[test]
-    fn random_feasible_problems_satisfy_kkt((seed, s) in shape(), simd in level()) {
+    fn random_feasible_problems_satisfy_kkt(
+        (seed, s) in shape(),
+        simd in level(),
+        normal in any::<bool>(),
+    ) {
         let mut rng = Rng(seed);
         let (owned, x0) = random_problem(&mut rng, s);
         let prob = owned.as_problem();
         let mut solver = DynSolver::new(s.n, s.me, s.mi);
         solver.settings.simd = simd;
+        solver.settings.normal_equations = normal;
         let sol = solver.solve(&prob);
         let sol = match sol {
             Ok(sol) => sol,
-            Err(e) => return Err(TestCaseError::fail(format!("{s:?} {simd:?}: {e}"))),
+            Err(e) => return Err(TestCaseError::fail(format!("{s:?} {simd:?} normal {normal}: {e}"))),
         };
         // Stationarity is relative to the data; cond 1e6 costs about 6 digits.
         let tol = 1e-7;
         if let Err(msg) = check_kkt(&prob, &sol, tol) {
-            return Err(TestCaseError::fail(format!("{s:?} {simd:?}: {msg}")));
+            return Err(TestCaseError::fail(format!("{s:?} {simd:?} normal {normal}: {msg}")));
         }
         let f_opt = objective(&prob, sol.x);
         let f0 = objective(&prob, &x0);
@@ -65,6 +70,32 @@ proptest! {
         let gap = objective_gap_bound(&prob, &sol, &x0);
         prop_assert!(f_opt <= f0 + gap + 1e-9 * (1.0 + f0.abs()), "objective {} worse than feasible point's {} by more than the gap bound {:e}", f_opt, f0, gap);
         prop_assert!((f_opt - sol.objective).abs() <= 1e-9 * (1.0 + f_opt.abs()));
+    }
+
+    /// Equalities alone (the normal equations' own ground: the solve ends on them): KKT
+    /// holds, and `x` agrees with the QR's.
+    #[test]
+    fn equality_problems_by_the_normal_equations_satisfy_kkt_and_match_the_qr(
+        (seed, s) in shape(),
+        simd in level(),
+    ) {
+        let s = Shape { me: s.me.max(1).min(s.n), mi: 0, bounds: false, ..s };
+        let mut rng = Rng(seed);
+        let (owned, _) = random_problem(&mut rng, s);
+        let prob = owned.as_problem();
+        let mut solver = DynSolver::new(s.n, s.me, 0);
+        solver.settings.simd = simd;
+        let x_normal = {
+            let sol = solver.solve(&prob).map_err(|e| TestCaseError::fail(format!("{s:?} {simd:?}: {e}")))?;
+            check_kkt(&prob, &sol, 1e-7).map_err(|m| TestCaseError::fail(format!("{s:?} {simd:?}: {m}")))?;
+            sol.x.to_vec()
+        };
+        solver.settings.normal_equations = false;
+        let sol = solver.solve(&prob).map_err(|e| TestCaseError::fail(format!("{s:?} {simd:?} QR: {e}")))?;
+        let scale = sol.x.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (i, (a, b)) in x_normal.iter().zip(sol.x).enumerate() {
+            prop_assert!((a - b).abs() <= 1e-6 * scale, "{:?} {:?}: x[{}] {} by the normal equations, {} by the QR", s, simd, i, a, b);
+        }
     }
 }
 

@@ -388,6 +388,7 @@ fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(),
         &mut scratch,
         &mut norms,
         &mut tails,
+        false,
     );
     if q != accepted.iter().filter(|&&b| b).count() || q > n {
         return Err(format!("q = {q} against {accepted:?}"));
@@ -439,6 +440,102 @@ fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(),
     Ok(())
 }
 both!(equality_qr_factors_u_inverse_transpose_a, qr_and_reflectors);
+
+fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let p: Vec<T> = spd(n, rng);
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .unwrap();
+    // 1 to n rows, kept well apart (3 added to each row's own entry).
+    let me = (3 * n).div_ceil(4);
+    let mut a: Vec<T> = rng.vec(me * n);
+    for c in 0..me {
+        a[c * n + c] += T::from_f64(3.0);
+    }
+    let (b, q): (Vec<T>, Vec<T>) = (rng.vec(me), rng.vec(n));
+    let tolerance = T::EPSILON.sqrt();
+    let (mut scratch, mut gram) = (vec![T::ZERO; n * n], vec![T::ZERO; n * n]);
+    let (mut lambda, mut x) = (vec![T::ZERO; n], vec![T::ZERO; n]);
+    let (mut tmp, mut diag) = (vec![T::ZERO; n], vec![T::ZERO; n]);
+    let mut run = |a: &[T], scratch: &mut [T], lambda: &mut [T], x: &mut [T]| {
+        k.equality_normal(
+            &u, n, a, &b, &q, tolerance, scratch, &mut gram, lambda, x, &mut tmp, &mut diag,
+        )
+    };
+    if !run(&a, &mut scratch, &mut lambda, &mut x) {
+        return Err(format!("declined {me} rows kept apart"));
+    }
+    let t = tol::<T>(n, 1e3);
+    let (xf, lf) = (f64s(&x), f64s(&lambda[..me]));
+    // A x = b.
+    for c in 0..me {
+        let row = f64s(&a[c * n..c * n + n]);
+        let got: f64 = row.iter().zip(&xf).map(|(r, x)| r * x).sum();
+        let scale: f64 = row.iter().zip(&xf).map(|(r, x)| (r * x).abs()).sum();
+        close(
+            &format!("row {c} of A x"),
+            got,
+            b[c].to_f64(),
+            scale + 1.0,
+            t,
+        )?;
+    }
+    // P x + q = A' lambda.
+    for i in 0..n {
+        let px: f64 = (0..n).map(|j| p[i * n + j].to_f64() * xf[j]).sum();
+        let al: f64 = (0..me).map(|c| a[c * n + i].to_f64() * lf[c]).sum();
+        let scale: f64 = (0..n)
+            .map(|j| (p[i * n + j].to_f64() * xf[j]).abs())
+            .sum::<f64>()
+            + (0..me)
+                .map(|c| (a[c * n + i].to_f64() * lf[c]).abs())
+                .sum::<f64>()
+            + 1.0;
+        close(
+            &format!("(P x + q - A' lambda)[{i}]"),
+            px + q[i].to_f64(),
+            al,
+            scale,
+            t,
+        )?;
+    }
+    // The QR of the B left in the scratch is the QR made from scratch, bit for bit.
+    let qr = |scratch: &mut [T], formed: bool| {
+        let (mut r, mut tau) = (vec![T::ZERO; n * n], vec![T::ZERO; n]);
+        let (mut norms, mut tails, mut accepted) =
+            (vec![T::ZERO; n], vec![T::ZERO; n], vec![false; me]);
+        let dependency = T::from_f64(T::DEFAULT_DEPENDENCY);
+        let q = k.equality_qr(
+            &u,
+            n,
+            &a,
+            &mut r,
+            &mut tau,
+            &mut accepted,
+            dependency,
+            scratch,
+            &mut norms,
+            &mut tails,
+            formed,
+        );
+        (q, f64s(&r), f64s(&tau))
+    };
+    let taken_over = qr(&mut scratch, true);
+    let fresh = qr(&mut vec![T::ZERO; n * n], false);
+    if taken_over != fresh {
+        return Err(format!("the QR of the B left behind differs (me = {me})"));
+    }
+    // A copied row is refused.
+    if me >= 2 {
+        let mut copied = a.clone();
+        copied.copy_within(0..n, (me - 1) * n);
+        if run(&copied, &mut scratch, &mut lambda, &mut x) {
+            return Err(format!("accepted a copied row (me = {me})"));
+        }
+    }
+    Ok(())
+}
+both!(equality_normal_solves_on_the_equalities, normal_equations);
 
 fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
     // rotate_into_first keeps J d and zeroes d after `first`.
