@@ -1886,12 +1886,15 @@ pub(crate) mod imp {
     ) {
         let w = T::WIDTH;
         let mask = T::vmask(s, len - (NV - 1) * w);
-        assert!(j0 + len <= sb && c < sb && (!two || c + 1 < sb));
+        // Without a second row, its accumulators repeat the first's and are not stored
+        // (no branch in the loop).
+        let c1 = if two { c + 1 } else { c };
+        assert!(j0 + len <= sb && c1 < sb);
         let mut acc0 = [T::vzero(s); NV];
         let mut acc1 = [T::vzero(s); NV];
         let mut other0 = [T::vzero(s); NV];
         let mut other1 = [T::vzero(s); NV];
-        let pick = |row: &[T]| (row[c], if two { row[c + 1] } else { T::ZERO });
+        let pick = |row: &[T]| (row[c], row[c1]);
         let rows = &b[from * sb..n * sb];
         if NV <= 2 {
             let mut pairs = rows.chunks_exact(2 * sb);
