@@ -438,6 +438,7 @@ fn usage() {
         &["solve", "a.json", "--repeat", "x"][..],
         &["solve", "a.json", "b.json"][..],
         &["solve", "a.json", "--fast"][..],
+        &["solve", "a.json", "--normal-equations", "yes"][..],
     ] {
         let r = run(bad, None);
         assert_eq!(r.code, 2, "{bad:?}");
@@ -643,6 +644,29 @@ fn equalities_need_both_a_and_b() {
         let problems = doc.problems();
         let err = problems[0].problem.as_ref().unwrap_err();
         assert!(err.message.contains(key), "{}", err.message);
+    }
+}
+
+#[test]
+fn normal_equations_on_and_off_give_the_same_answer() {
+    // Two equalities, one inequality active at the optimum (so "on" goes on to the QR) and
+    // one not.
+    let text = r#"{"n": 3, "P": [[4, 1, 0], [1, 3, 0], [0, 0, 2]], "q": [1, -2, 1],
+        "A": [[1, 1, 1], [1, -1, 0]], "b": [1, 0.5],
+        "C": [[0, 0, 1], [1, 0, 0]], "l": [0.5, -10], "u": [10, 10]}"#;
+    let problem: Value = serde_json::from_str(text).unwrap();
+    let mut answers = Vec::new();
+    for setting in ["on", "off"] {
+        let r = run(&["solve", "-", "--normal-equations", setting], Some(text));
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let sol = r.json();
+        assert_eq!(sol["status"], "optimal", "{setting}");
+        assert!(stationarity_residual(&problem, &sol) < 1e-12, "{setting}");
+        assert_eq!(indices(&sol["active_ineq"]), vec![0], "{setting}");
+        answers.push(floats(&sol["x"]));
+    }
+    for (on, off) in answers[0].iter().zip(&answers[1]) {
+        assert!(close(*on, *off, 1e-14), "{answers:?}");
     }
 }
 

@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! qp-dual solve FILE [--repeat N] [--simd LEVEL] [--precision f64|f32]
+//!     [--normal-equations on|off]
 //! ```
 //!
 //! Exit status: 0 when the file was read and parsed (whatever the problems' statuses, even
@@ -22,6 +23,7 @@ qp-dual: a dense dual active-set (Goldfarb-Idnani) QP solver
 
 usage:
     qp-dual solve FILE [--repeat N] [--simd LEVEL] [--precision f64|f32]
+                   [--normal-equations on|off]
     qp-dual --help
 
     solve FILE      solve the problem(s) in FILE (qp-json format: one problem object or an
@@ -35,6 +37,9 @@ usage:
                     avx2, avx512 (a level the CPU lacks falls back to the best one below it)
     --precision P   f64 (default) or f32: solve in single precision (the data rounded to
                     f32, f32's default tolerances); the answer is written in the same JSON
+    --normal-equations on|off
+                    whether the equalities are tried by their normal equations first
+                    (Settings::normal_equations; default on in f64, off in f32)
 
 exit status: 0 when the file was parsed, whatever the problems' statuses (optimal,
 infeasible, max_iterations, not_convex, invalid_input, inaccurate); 1 when the file could not
@@ -46,6 +51,8 @@ struct Args {
     repeat: Option<usize>,
     simd: SimdLevel,
     single: bool,
+    /// `Settings::normal_equations`, when given.
+    normal_equations: Option<bool>,
 }
 
 enum Command {
@@ -68,6 +75,7 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
     let mut repeat = None;
     let mut simd = SimdLevel::Auto;
     let mut single = false;
+    let mut normal_equations = None;
     while let Some(arg) = iter.next() {
         let arg = arg.as_str();
         // `--name value` or `--name=value`.
@@ -114,6 +122,14 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
             };
             continue;
         }
+        if let Some(v) = option("--normal-equations")? {
+            normal_equations = Some(match v.as_str() {
+                "on" => true,
+                "off" => false,
+                other => return Err(format!("--normal-equations is on or off, not '{other}'")),
+            });
+            continue;
+        }
         if arg == "-h" || arg == "--help" {
             return Ok(Command::Help);
         }
@@ -131,6 +147,7 @@ fn parse_args(args: &[String]) -> Result<Command, String> {
         repeat,
         simd,
         single,
+        normal_equations,
     }))
 }
 
@@ -148,19 +165,19 @@ fn read_input(file: &str) -> Result<String, String> {
 
 /// Solves one problem (in f32 if `single`), and times `repeat` more cold solves of it with
 /// the same workspace.
-fn solve_one(problem: &JsonProblem, repeat: Option<usize>, simd: SimdLevel, single: bool) -> Value {
+fn solve_one(problem: &JsonProblem, args: &Args) -> Value {
     let name = problem.name.as_deref();
     let dense = match &problem.problem {
         Ok(p) => p,
         Err(e) => return SolutionRecord::invalid_input(name, e.message.clone()).to_json(),
     };
-    if !single {
-        return solve_in(dense, name, repeat, simd);
+    if !args.single {
+        return solve_in(dense, name, args);
     }
     let rounded: DenseProblem<f32> = dense.cast();
     match beyond_f32(dense) {
         Some(message) => SolutionRecord::invalid_input(name, message).to_json(),
-        None => solve_in(&rounded, name, repeat, simd),
+        None => solve_in(&rounded, name, args),
     }
 }
 
@@ -192,18 +209,16 @@ fn beyond_f32(problem: &DenseProblem) -> Option<String> {
     })
 }
 
-fn solve_in<T: Real>(
-    dense: &DenseProblem<T>,
-    name: Option<&str>,
-    repeat: Option<usize>,
-    simd: SimdLevel,
-) -> Value {
+fn solve_in<T: Real>(dense: &DenseProblem<T>, name: Option<&str>, args: &Args) -> Value {
     let view = dense.as_problem();
     let mut solver = dense.solver();
-    solver.settings.simd = simd;
+    solver.settings.simd = args.simd;
+    if let Some(on) = args.normal_equations {
+        solver.settings.normal_equations = on;
+    }
     let error = solver.solve(&view).err();
     let mut value = SolutionRecord::from_solve(name, &view, error, &solver.solution()).to_json();
-    if let Some(n) = repeat {
+    if let Some(n) = args.repeat {
         let mut times: Vec<u64> = Vec::with_capacity(n);
         for _ in 0..n {
             let start = Instant::now();
@@ -280,7 +295,7 @@ fn main() -> ExitCode {
     let mut solutions: Vec<Value> = document
         .problems()
         .iter()
-        .map(|p| solve_one(p, args.repeat, args.simd, args.single))
+        .map(|p| solve_one(p, &args))
         .collect();
     let output = if document.is_array() {
         Value::Array(solutions)
