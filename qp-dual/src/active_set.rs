@@ -330,14 +330,17 @@ impl<T: Real> Work<'_, T> {
             (0..rows).all(|k| matches!(warm_row(self, k), Constraint::Equality(_)));
         // Whether x and lambda already hold for the equalities on the QR's R.
         let mut on_equalities = false;
+        // The most violated row at the current x, when already known.
+        let mut violated = None;
         if normal && only_equalities && self.equalities_by_normal(prob) {
             if rows > 0 {
                 self.check_cap(cap)?;
             }
-            if self.most_violated(prob, settings).is_none() {
+            let Some(p) = self.most_violated(prob, settings) else {
                 return Ok(());
-            }
+            };
             on_equalities = self.normal_to_qr(prob, settings);
+            violated = on_equalities.then_some(p);
         } else {
             self.add_equalities(prob, settings, false);
         }
@@ -355,6 +358,7 @@ impl<T: Real> Work<'_, T> {
             added |= self.add_warm_row(prob, settings, c);
         }
         if added {
+            violated = None;
             self.solve_on_active_set(prob);
             while let Some(k) = self.most_negative_multiplier() {
                 self.check_cap(cap)?;
@@ -363,7 +367,7 @@ impl<T: Real> Work<'_, T> {
                 self.solve_on_active_set(prob);
             }
         }
-        self.main_loop(prob, settings, cap)
+        self.main_loop(prob, settings, cap, violated)
     }
 
     fn check_cap(&self, cap: usize) -> Result<(), SolveError> {
@@ -560,18 +564,23 @@ impl<T: Real> Work<'_, T> {
     }
 
     /// The GI loop: add the most violated row, taking partial steps (dropping the blocking
-    /// row) until it can be added.
+    /// row) until it can be added. `violated` is the most violated row at the current `x`
+    /// when the caller has just found it (saves a product and a scan).
     fn main_loop(
         &mut self,
         prob: &Problem<T>,
         settings: &Settings<T>,
         cap: usize,
+        mut violated: Option<Constraint>,
     ) -> Result<(), SolveError> {
         let n = self.n;
         // The iteration count at which `x` was last corrected (`correct_primal`): once per
         // active set, since every add and drop counts.
         let mut corrected_at = None;
-        'rows: while let Some(p) = self.most_violated(prob, settings) {
+        'rows: while let Some(p) = violated
+            .take()
+            .or_else(|| self.most_violated(prob, settings))
+        {
             self.ensure_j();
             // Multiplier the entering row has gathered so far.
             let mut lambda_p = T::ZERO;
