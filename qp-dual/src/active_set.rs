@@ -21,8 +21,10 @@
 //! 2. on a cold start ([`Settings::normal_equations`]), `x, lambda` of the equalities by
 //!    their normal equations ([`Work::equalities_by_normal`]): with `B = U^-T A'`, a
 //!    Cholesky of `B'B` instead of the QR of `B`. If no row is violated at that `x`, go to
-//!    step 6: the QR is never made. Otherwise the QR takes over `B` and the loop starts
-//!    from that `x` ([`Work::normal_to_qr`]);
+//!    step 6: the QR is never made. Otherwise the loop (step 5) starts from that `x` in
+//!    the range space ([`Work::enter_range_space`]): no `J`, but `M = U^-T N_A` and `R`
+//!    with `R'R = M'M`, the Cholesky factor the normal equations left; a row nearly
+//!    dependent on the active ones there starts the solve over at step 3;
 //! 3. else add the equalities (the QR), then `x, lambda` by [`Work::solve_on_active_set`];
 //!    skipped dependent equalities must hold there, or the problem is infeasible;
 //! 4. add a warm start's rows the same way, then drop any with a negative multiplier;
@@ -72,6 +74,10 @@ pub(crate) struct State<T> {
     /// Whether the last solve took `x` and the equalities' multipliers from their normal
     /// equations ([`Settings::normal_equations`]) rather than from the QR.
     pub by_normal_equations: bool,
+    /// Whether the inequality phase runs in the range space (after the normal equations):
+    /// `j` holds the active rows' `m_i = U^-T n_i` as rows, and `R` satisfies `R'R = M'M`
+    /// with no `J` (see [`Work::enter_range_space`]).
+    pub range_space: bool,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -91,6 +97,7 @@ impl<T: Real> Default for State<T> {
             finite_bounds: false,
             j_formed: false,
             by_normal_equations: false,
+            range_space: false,
             dims: (0, 0, 0),
         }
     }
@@ -180,6 +187,17 @@ fn rounding<T: Real>(eps_rel: T) -> T {
     (T::from_f64(1e3) * T::EPSILON).min(T::from_f64(4.0) * eps_rel)
 }
 
+/// How the main loop ended without an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Loop {
+    /// No row is violated: `x` and the multipliers are the answer.
+    Done,
+    /// (Range space only.) A row nearly dependent on the active ones: the solve is to be
+    /// made again by the QR, which decides dependence at its own tolerance and builds the
+    /// certificates.
+    StartOver,
+}
+
 /// Result of the ratio test over the active inequalities.
 struct Step<T> {
     /// Partial (dual) step length and the blocking active index, if any.
@@ -228,28 +246,31 @@ impl<T: Real> Work<'_, T> {
         } else {
             0
         };
-        self.state.iterations = 0;
         self.state.proximal_steps = 0;
-        self.state.n_active = 0;
-        self.state.n_eq = 0;
-        self.state.by_normal_equations = false;
         if !reuse {
             self.factor(prob, settings)?;
         }
-        self.reset(prob);
+        self.start_over(prob);
         let cap = settings.iteration_cap(n, prob.me(), prob.mi());
         let result = self.attempt(prob, settings, warm.active_set, n_prev, cap, true);
         if result.is_err() && self.state.by_normal_equations {
             // Whatever failed after the normal equations (the final check, most likely, on
             // a problem too ill-conditioned for them) is made again by the QR alone.
-            self.state.iterations = 0;
-            self.state.n_active = 0;
-            self.state.n_eq = 0;
-            self.state.by_normal_equations = false;
-            self.reset(prob);
+            self.start_over(prob);
             return self.attempt(prob, settings, warm.active_set, n_prev, cap, false);
         }
         result
+    }
+
+    /// An empty active set and no multipliers, before phase 2 (and again when a solve by
+    /// the normal equations is made again by the QR).
+    fn start_over(&mut self, prob: &Problem<T>) {
+        self.state.iterations = 0;
+        self.state.n_active = 0;
+        self.state.n_eq = 0;
+        self.state.by_normal_equations = false;
+        self.state.range_space = false;
+        self.reset(prob);
     }
 
     /// Phases 2-5, the normal equations allowed or not.
@@ -328,10 +349,6 @@ impl<T: Real> Work<'_, T> {
         };
         let only_equalities =
             (0..rows).all(|k| matches!(warm_row(self, k), Constraint::Equality(_)));
-        // Whether x and lambda already hold for the equalities on the QR's R.
-        let mut on_equalities = false;
-        // The most violated row at the current x, when already known.
-        let mut violated = None;
         if normal && only_equalities && self.equalities_by_normal(prob) {
             if rows > 0 {
                 self.check_cap(cap)?;
@@ -339,15 +356,16 @@ impl<T: Real> Work<'_, T> {
             let Some(p) = self.most_violated(prob, settings) else {
                 return Ok(());
             };
-            on_equalities = self.normal_to_qr(prob, settings);
-            violated = on_equalities.then_some(p);
-        } else {
-            self.add_equalities(prob, settings, false);
+            // The warm start lists no row beyond the equalities, all active already.
+            self.enter_range_space(prob.me());
+            match self.main_loop(prob, settings, cap, Some(p))? {
+                Loop::Done => return Ok(()),
+                Loop::StartOver => self.start_over(prob),
+            }
         }
-        if !on_equalities {
-            self.solve_on_active_set(prob);
-            self.check_skipped_equalities(prob, settings)?;
-        }
+        self.add_equalities(prob, settings);
+        self.solve_on_active_set(prob);
+        self.check_skipped_equalities(prob, settings)?;
 
         // Warm start rows, then drop those whose multiplier came out negative. Every add and
         // drop counts toward the cap.
@@ -358,7 +376,6 @@ impl<T: Real> Work<'_, T> {
             added |= self.add_warm_row(prob, settings, c);
         }
         if added {
-            violated = None;
             self.solve_on_active_set(prob);
             while let Some(k) = self.most_negative_multiplier() {
                 self.check_cap(cap)?;
@@ -367,7 +384,8 @@ impl<T: Real> Work<'_, T> {
                 self.solve_on_active_set(prob);
             }
         }
-        self.main_loop(prob, settings, cap, violated)
+        // (Only the range space starts over; the QR's loop always ends `Done`.)
+        self.main_loop(prob, settings, cap, None).map(|_| ())
     }
 
     fn check_cap(&self, cap: usize) -> Result<(), SolveError> {
@@ -572,7 +590,7 @@ impl<T: Real> Work<'_, T> {
         settings: &Settings<T>,
         cap: usize,
         mut violated: Option<Constraint>,
-    ) -> Result<(), SolveError> {
+    ) -> Result<Loop, SolveError> {
         let n = self.n;
         // The iteration count at which `x` was last corrected (`correct_primal`): once per
         // active set, since every add and drop counts.
@@ -581,7 +599,9 @@ impl<T: Real> Work<'_, T> {
             .take()
             .or_else(|| self.most_violated(prob, settings))
         {
-            self.ensure_j();
+            if !self.state.range_space {
+                self.ensure_j();
+            }
             // Multiplier the entering row has gathered so far.
             let mut lambda_p = T::ZERO;
             loop {
@@ -590,9 +610,17 @@ impl<T: Real> Work<'_, T> {
                 let dependent = self.step_direction(prob, settings, p);
                 let step = self.step_length();
                 let slack = self.normal_dot_x(prob, p) - rhs(prob, p);
+                if dependent && self.state.range_space && q < n {
+                    // Nearly dependent, as seen through M'M: the QR decides.
+                    return Ok(Loop::StartOver);
+                }
                 if dependent {
                     // z = 0: only a dual step is possible.
                     let Some(block) = step.block else {
+                        if self.state.range_space {
+                            // The QR's loop makes the certificate (or finds the drift).
+                            return Ok(Loop::StartOver);
+                        }
                         // No step at all: infeasible, unless p's violation is drift of `x`
                         // off the active rows (D17). Correct `x` once per active set; if p
                         // then holds and has gathered no multiplier, it was never violated.
@@ -615,9 +643,7 @@ impl<T: Real> Work<'_, T> {
                 let t2 = -slack / (dq * dq);
                 let full = t2 <= step.t1;
                 let t = if full { t2 } else { step.t1 };
-                // x += t z with z = d[q] (column q of J).
-                self.primal_direction();
-                self.k.axpy(t * dq, &self.tmp[..n], self.x);
+                self.primal_step(t);
                 self.move_multipliers(t, &mut lambda_p);
                 self.state.iterations += 1;
                 if full {
@@ -635,7 +661,7 @@ impl<T: Real> Work<'_, T> {
                 }
             }
         }
-        Ok(())
+        Ok(Loop::Done)
     }
 
     /// Picks the most violated row side, scaled by the row's norm; each side is tested
@@ -693,6 +719,9 @@ impl<T: Real> Work<'_, T> {
     /// whether `n_p` depends on the active rows: the one notion of "zero" used for both the
     /// step and the add, so a full step is always followed by an add that succeeds.
     fn step_direction(&mut self, prob: &Problem<T>, settings: &Settings<T>, p: Constraint) -> bool {
+        if self.state.range_space {
+            return self.range_step_direction(prob, p);
+        }
         let n = self.n;
         let q = self.state.n_active;
         let n_eq = self.state.n_eq;
@@ -708,6 +737,22 @@ impl<T: Real> Work<'_, T> {
         self.dual_step[..q].copy_from_slice(&self.d[..q]);
         self.k.back_substitute(self.r, n, q, self.dual_step);
         dependent
+    }
+
+    /// `x += t z`, `z` the primal step direction of the last [`Work::step_direction`]
+    /// (`z' n_p = d[q]^2`).
+    fn primal_step(&mut self, t: T) {
+        let n = self.n;
+        if self.state.range_space {
+            // z = U^-1 v, v (in tmp) the part of m_p outside the active span.
+            self.k.backward_solve(self.chol, n, self.tmp);
+            self.k.axpy(t, &self.tmp[..n], self.x);
+        } else {
+            // z = d[q] J[:, q].
+            let dq = self.d[self.state.n_active];
+            self.primal_direction();
+            self.k.axpy(t * dq, &self.tmp[..n], self.x);
+        }
     }
 
     /// `tmp = J[:, q]`, the primal step direction per unit of `d[q]`: `U^-1 Q (0, J_r[:, q'])`
@@ -773,8 +818,14 @@ impl<T: Real> Work<'_, T> {
         let (n_eq, nr) = (self.state.n_eq, self.nr());
         let c = self.active[k];
         self.set_flag(c, false);
-        self.k
-            .drop_column(self.r, n, q, k, &mut self.j[..nr * nr], nr, n_eq);
+        if self.state.range_space {
+            // R alone (R'R = M'M is kept by rotations from the left), and row k of M out.
+            self.k.drop_column(self.r, n, q, k, &mut [], 0, n_eq);
+            self.j.copy_within((k + 1) * n..q * n, k * n);
+        } else {
+            self.k
+                .drop_column(self.r, n, q, k, &mut self.j[..nr * nr], nr, n_eq);
+        }
         for i in k..q - 1 {
             self.active[i] = self.active[i + 1];
             self.lambda[i] = self.lambda[i + 1];
@@ -895,8 +946,7 @@ impl<T: Real> Work<'_, T> {
     /// one-at-a-time adds would build, at lower cost). A row whose part outside the span of
     /// the rows before it is below `dependency_tolerance` of its length is skipped (flagged,
     /// checked for consistency afterwards).
-    /// With `b_formed`, `U^-T A'` is already in `j`, left by [`Work::equalities_by_normal`].
-    fn add_equalities(&mut self, prob: &Problem<T>, settings: &Settings<T>, b_formed: bool) {
+    fn add_equalities(&mut self, prob: &Problem<T>, settings: &Settings<T>) {
         let n = self.n;
         let me = prob.me();
         let q = self.k.equality_qr(
@@ -910,7 +960,6 @@ impl<T: Real> Work<'_, T> {
             self.j,
             self.tmp,
             self.d,
-            b_formed,
         );
         let mut k = 0;
         for i in 0..me {
@@ -968,22 +1017,57 @@ impl<T: Real> Work<'_, T> {
         true
     }
 
-    /// After [`Work::equalities_by_normal`], when a row is violated: the QR of the `B` it
-    /// left, for the loop. `x` and the multipliers stay; true if the QR kept every row
-    /// (else its own solve on the rows it kept must follow).
-    fn normal_to_qr(&mut self, prob: &Problem<T>, settings: &Settings<T>) -> bool {
-        let me = prob.me();
-        self.state.iterations -= me;
-        self.eq_flags[..me].fill(0);
-        self.dual_step[..me].copy_from_slice(&self.lambda[..me]);
-        self.add_equalities(prob, settings, true);
-        if self.state.n_eq == me {
-            self.lambda[..me].copy_from_slice(&self.dual_step[..me]);
-            true
-        } else {
-            self.state.by_normal_equations = false;
-            false
+    /// From the normal equations to the range space, for the loop: `B = U^-T A'` (in `j`)
+    /// becomes `M`'s first `me` rows (each an `m_i`), and the Cholesky factor of `B'B` (in
+    /// `r`, stride `me`, its diagonal as reciprocals) becomes `R` (stride `n`), `R'R = M'M`:
+    /// the `R` the QR of `B` would give, up to the signs of its rows.
+    fn enter_range_space(&mut self, me: usize) {
+        let n = self.n;
+        self.k.b_to_columns(n, me, self.j);
+        // Column k of R is row k of the factor's lower triangle (`L = U'`), the last first
+        // (a row's new place is never below its old one).
+        for k in (0..me).rev() {
+            self.r.copy_within(k * me..k * me + k + 1, k * n);
+            self.r[k * n + k] = T::ONE / self.r[k * n + k];
         }
+        self.state.range_space = true;
+    }
+
+    /// [`Work::step_direction`] in the range space: `m_p = U^-T n_p` into row `q` of `M`
+    /// (where an add keeps it), `d[..q] = R^-T M m_p`, `dual_step = R^-1 d[..q]`, the part
+    /// of `m_p` outside the active span `v = m_p - M' dual_step` into `tmp` and its length
+    /// into `d[q]`. A row is taken as dependent when `|v|` keeps no more than `eps^(1/4)` of
+    /// `|m_p|`: `v` is computed through `M'M`, whose condition is the square of `M`'s, so
+    /// the test is the normal equations' (`sqrt(eps)` of a squared length); the loop then
+    /// starts over by the QR. With `n` rows active (`M` square) `p` is dependent, and
+    /// `dual_step` is its combination of them (`m_p` is then made in `x_prev`, free
+    /// outside the proximal loop).
+    fn range_step_direction(&mut self, prob: &Problem<T>, p: Constraint) -> bool {
+        let n = self.n;
+        let q = self.state.n_active;
+        let (rows, free) = self.j.split_at_mut(q * n);
+        let m_p = if q < n {
+            &mut free[..n]
+        } else {
+            &mut self.x_prev[..n]
+        };
+        u_space_normal(&self.k, self.chol, prob, n, p, m_p);
+        let m_norm = self.k.norm2(m_p);
+        self.k.gemv(rows, n, q, m_p, self.d);
+        self.k.forward_substitute(self.r, n, q, self.d);
+        self.dual_step[..q].copy_from_slice(&self.d[..q]);
+        self.k.back_substitute(self.r, n, q, self.dual_step);
+        if q >= n {
+            return true;
+        }
+        self.k
+            .combine_columns(rows, n, &self.dual_step[..q], self.tmp);
+        for (v, &m) in self.tmp[..n].iter_mut().zip(m_p.iter()) {
+            *v = m - *v;
+        }
+        let v_norm = self.k.norm2(&self.tmp[..n]);
+        self.d[q] = v_norm;
+        !(v_norm > T::EPSILON.sqrt().sqrt() * m_norm)
     }
 
     /// The equality reflectors as whole rows, for [`Kernels::apply_reflectors`]: row `k` is
@@ -1323,28 +1407,7 @@ impl<T: Real> Work<'_, T> {
     fn compute_d(&mut self, prob: &Problem<T>, c: Constraint) {
         let n = self.n;
         let (n_eq, nr) = (self.state.n_eq, self.nr());
-        let (row, sign) = match c {
-            Constraint::Equality(i) => (Some(self.a_row(prob, i)), T::ONE),
-            Constraint::IneqLower(i) => (Some(self.c_row(prob, i)), T::ONE),
-            Constraint::IneqUpper(i) => (Some(self.c_row(prob, i)), -T::ONE),
-            Constraint::BoundLower(_) => (None, T::ONE),
-            Constraint::BoundUpper(_) => (None, -T::ONE),
-        };
-        let start = match (row, c) {
-            (Some(row), _) => {
-                for i in 0..n {
-                    self.d[i] = sign * row[i];
-                }
-                0
-            }
-            (None, Constraint::BoundLower(j) | Constraint::BoundUpper(j)) => {
-                self.d[..n].fill(T::ZERO);
-                self.d[j] = sign;
-                j
-            }
-            _ => unreachable!(),
-        };
-        self.k.forward_solve(self.chol, n, self.d, start);
+        u_space_normal(&self.k, self.chol, prob, n, c, self.d);
         self.k
             .apply_reflectors(&self.j[nr * nr..], n, self.tau, n_eq, self.d);
         if self.state.j_formed && nr > 0 {
@@ -1406,6 +1469,37 @@ impl<T: Real> Work<'_, T> {
             *slot &= !bit;
         }
     }
+}
+
+/// `m = U^-T n_c` for the GI normal `n_c` of `c`, into `m[..n]`: a forward solve (for a
+/// bound, from its variable on, since `e_j` has leading zeros).
+fn u_space_normal<T: Real>(
+    k: &Kernels,
+    chol: &[T],
+    prob: &Problem<T>,
+    n: usize,
+    c: Constraint,
+    m: &mut [T],
+) {
+    let (row, sign, start) = match c {
+        Constraint::Equality(i) => (Some(&prob.a[i * n..i * n + n]), T::ONE, 0),
+        Constraint::IneqLower(i) => (Some(&prob.c[i * n..i * n + n]), T::ONE, 0),
+        Constraint::IneqUpper(i) => (Some(&prob.c[i * n..i * n + n]), -T::ONE, 0),
+        Constraint::BoundLower(j) => (None, T::ONE, j),
+        Constraint::BoundUpper(j) => (None, -T::ONE, j),
+    };
+    match row {
+        Some(row) => {
+            for (v, &r) in m[..n].iter_mut().zip(row) {
+                *v = sign * r;
+            }
+        }
+        None => {
+            m[..n].fill(T::ZERO);
+            m[start] = sign;
+        }
+    }
+    k.forward_solve(chol, n, m, start);
 }
 
 /// The primal test of a row side: violated when it is off by more than

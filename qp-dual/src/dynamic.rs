@@ -110,8 +110,9 @@ impl<T: Real> DynSolver<T> {
     }
 }
 
-// The equality phase's two ways (`Settings::normal_equations`): which one a solve took is
-// read from the workspace's state, so these tests live beside the solver.
+// The two ways of the solve (`Settings::normal_equations`: the normal equations and the
+// range space, or the QR and `J`): which one a solve took is read from the workspace's
+// state, so these tests live beside the solver.
 #[cfg(test)]
 mod tests {
     extern crate std;
@@ -154,12 +155,12 @@ mod tests {
         (p, rng.vec(n), a, rng.vec(me))
     }
 
-    /// `|P x + q + A'y_eq + C'y_ineq|_inf`.
+    /// `|P x + q + A'y_eq + C'y_ineq + y_bounds|_inf`.
     fn stationarity(prob: &Problem<f64>, sol: &Solution<f64>) -> f64 {
         let n = prob.n;
         (0..n)
             .map(|i| {
-                let mut r = prob.q[i];
+                let mut r = prob.q[i] + sol.y_bounds[i];
                 r += (0..n).map(|j| prob.p[i * n + j] * sol.x[j]).sum::<f64>();
                 r += (0..prob.me())
                     .map(|k| prob.a[k * n + i] * sol.y_eq[k])
@@ -264,6 +265,142 @@ mod tests {
         solver.solve(&base).unwrap();
         solver.solve_warm(&base, &previous).unwrap();
         assert!(solver.workspace.state.by_normal_equations);
+    }
+
+    /// Sides of the rows of `c` and bounds tight around `x0` (some absent): feasible at
+    /// `x0`, and many violated at the equalities' solution, so that the loop adds and drops.
+    fn tight_sides(
+        rng: &mut Lcg,
+        c: &[f64],
+        n: usize,
+        x0: &[f64],
+    ) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mi = c.len() / n;
+        let cx: Vec<f64> = (0..mi)
+            .map(|i| (0..n).map(|j| c[i * n + j] * x0[j]).sum())
+            .collect();
+        let l = cx.iter().map(|v| v - 0.025 * (1.0 + rng.next())).collect();
+        let u = cx.iter().map(|v| v + 0.025 * (1.0 + rng.next())).collect();
+        let lb = x0
+            .iter()
+            .map(|v| {
+                if rng.next() > 0.0 {
+                    v - 0.01
+                } else {
+                    f64::NEG_INFINITY
+                }
+            })
+            .collect();
+        let ub = x0
+            .iter()
+            .map(|v| {
+                if rng.next() > 0.3 {
+                    v + 0.005 * (1.0 + rng.next())
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect();
+        (l, u, lb, ub)
+    }
+
+    #[test]
+    fn the_inequality_phase_runs_in_the_range_space_as_the_qr_does() {
+        let mut rng = Lcg(23);
+        let mut dropped = 0;
+        for (n, me, mi) in [
+            (12, 6, 10),
+            (26, 18, 8),
+            (38, 24, 8),
+            (10, 2, 24),
+            (16, 8, 16),
+        ] {
+            for _ in 0..4 {
+                let (p, q, a, _) = data(&mut rng, n, me);
+                let c = rng.vec(mi * n);
+                // The equalities hold at x0, a feasible point of the sides below.
+                let x0 = rng.vec(n);
+                let b: Vec<f64> = (0..me)
+                    .map(|k| (0..n).map(|j| a[k * n + j] * x0[j]).sum())
+                    .collect();
+                let base = Problem {
+                    n,
+                    p: &p,
+                    q: &q,
+                    a: &a,
+                    b: &b,
+                    ..Problem::EMPTY
+                };
+                let mut solver = DynSolver::new(n, me, mi);
+                let (l, u, lb, ub) = tight_sides(&mut rng, &c, n, &x0);
+                let prob = Problem {
+                    c: &c,
+                    l: &l,
+                    u: &u,
+                    lb: &lb,
+                    ub: &ub,
+                    ..base
+                };
+                let mut qr = DynSolver::new(n, me, mi);
+                qr.settings.normal_equations = false;
+                let want = qr.solve(&prob).unwrap();
+                let (iterations, active_set, x) =
+                    (want.iterations, want.active_set.to_vec(), want.x.to_vec());
+                solver.solve(&prob).unwrap();
+                let at = std::format!("n {n} me {me} mi {mi}");
+                assert!(solver.workspace.state.range_space, "{at}");
+                assert!(solver.workspace.state.by_normal_equations, "{at}");
+                let sol = solver.solution();
+                assert_eq!(sol.iterations, iterations, "{at}");
+                assert_eq!(sol.active_set, &active_set[..], "{at}");
+                for (got, w) in sol.x.iter().zip(&x) {
+                    assert!(
+                        (got - w).abs() < 1e-9 * (1.0 + w.abs()),
+                        "{at}: {got} against {w}"
+                    );
+                }
+                assert!(stationarity(&prob, &sol) < 1e-9, "{at}");
+                // Each add and each drop counts: the drops are what is left over.
+                dropped += (sol.iterations - sol.active_set.len()) / 2;
+            }
+        }
+        // The rank-one drop of R and of M's row was exercised.
+        assert!(dropped > 0);
+    }
+
+    #[test]
+    fn a_row_nearly_dependent_on_the_active_ones_starts_over_by_the_qr() {
+        let mut rng = Lcg(31);
+        let (n, me) = (12, 6);
+        let (p, q, a, b) = data(&mut rng, n, me);
+        let base = Problem {
+            n,
+            p: &p,
+            q: &q,
+            a: &a,
+            b: &b,
+            ..Problem::EMPTY
+        };
+        let mut solver = DynSolver::new(n, me, 1);
+        let x_eq = solver.solve(&base).unwrap().x.to_vec();
+        // The one inequality is equality row 0 tilted by 1e-6 (kept by the QR, above its
+        // 1e-10; dependent for the range space), its upper side just below its value.
+        let c: Vec<f64> = (0..n).map(|j| a[j] + 1e-6 * rng.next()).collect();
+        let cx: f64 = (0..n).map(|j| c[j] * x_eq[j]).sum();
+        let (l, u) = ([f64::NEG_INFINITY], [cx - 1e-8]);
+        let prob = Problem {
+            c: &c,
+            l: &l,
+            u: &u,
+            ..base
+        };
+        let got = solver.solve(&prob).unwrap().x.to_vec();
+        assert!(!solver.workspace.state.by_normal_equations);
+        assert!(!solver.workspace.state.range_space);
+        assert_eq!(solver.solution().active_set.len(), me + 1);
+        solver.settings.normal_equations = false;
+        let want = solver.solve(&prob).unwrap();
+        assert_eq!(got, want.x);
     }
 
     #[test]

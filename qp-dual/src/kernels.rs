@@ -139,9 +139,7 @@ kernels! {
     /// with the rows that depend on the ones before them (part outside their span below
     /// `dependency` of their length) skipped. Writes `R` and the reflectors into `r` and
     /// `tau`, marks each row of `a` in `accepted` (true: a column of `R`), and returns their
-    /// number. `scratch` (`n * n`), `norms` and `tails` (`n` each) are workspace. With
-    /// `b_formed`, `B` is already in `scratch`, left there by [`Kernels::equality_normal`]
-    /// for the same `a`.
+    /// number. `scratch` (`n * n`), `norms` and `tails` (`n` each) are workspace.
     fn equality_qr<'a>(
         u: &'a [T],
         n: usize,
@@ -153,11 +151,10 @@ kernels! {
         scratch: &'a mut [T],
         norms: &'a mut [T],
         tails: &'a mut [T],
-        b_formed: bool,
     ) -> usize;
     /// The equality phase by the normal equations, for `1 <= me <= n` rows `a` (`me =
-    /// b.len()`): `B = U^-T A'` into `scratch` (as [`Kernels::equality_qr`] lays it out, so
-    /// that the QR can take it over), `S = B'B` and its Cholesky factor into `gram` (stride
+    /// b.len()`): `B = U^-T A'` into `scratch` (rows padded as [`Kernels::equality_qr`] lays
+    /// them out; [`Kernels::b_to_columns`] takes it from there), `S = B'B` and its Cholesky factor into `gram` (stride
     /// `me`), then `lambda = S^-1 (b + B'g)` and `x = U^-1 (B lambda - g)` with `g = U^-T q`:
     /// the minimiser on the equalities and their multipliers (`Px + q = A'lambda`,
     /// `Ax = b`). Returns false, with `x` and `lambda` meaningless, when a pivot of `S`
@@ -206,6 +203,12 @@ kernels! {
     ) -> ();
     /// `v[..q] <- R^-1 v[..q]` for the leading `q x q` block of `R` (stride `n`).
     fn back_substitute<'a>(r: &'a [T], n: usize, q: usize, v: &'a mut [T]) -> ();
+    /// `v[..q] <- R^-T v[..q]` for the leading `q x q` block of `R` (stride `n`).
+    fn forward_substitute<'a>(r: &'a [T], n: usize, q: usize, v: &'a mut [T]) -> ();
+    /// After [`Kernels::equality_normal`] for `me` rows: `B = U^-T A'` in `scratch`, in its
+    /// layout (`n` rows, padded or not), rewritten as its `me` columns, each contiguous
+    /// (row `c` of `scratch` with stride `n` is column `c` of `B`).
+    fn b_to_columns<'a>(n: usize, me: usize, scratch: &'a mut [T]) -> ();
 }
 
 /// The kernels' bodies, generic over the instruction set; each is `#[inline(always)]` so
@@ -1545,7 +1548,6 @@ pub(crate) mod imp {
         scratch: &mut [T],
         norms: &mut [T],
         tails: &mut [T],
-        b_formed: bool,
     ) -> usize {
         let me = accepted.len();
         accepted.fill(false);
@@ -1559,8 +1561,6 @@ pub(crate) mod imp {
             // or stores then.
             let padded = m.next_multiple_of(T::WIDTH);
             let rows = &a[next * n..(next + m) * n];
-            // (`B` left by the normal equations is the first batch's: `me <= n` rows.)
-            let formed = b_formed && next == 0;
             q = if padded_fits(n, padded) {
                 // The padded tails (one per column of B) after B in the scratch.
                 let (b, padded_tails) = scratch.split_at_mut(n * padded);
@@ -1579,7 +1579,6 @@ pub(crate) mod imp {
                     norms,
                     padded_tails,
                     q,
-                    formed,
                 )
             } else {
                 equality_batch::<S, T, false>(
@@ -1597,7 +1596,6 @@ pub(crate) mod imp {
                     norms,
                     tails,
                     q,
-                    formed,
                 )
             };
             next += m;
@@ -1702,12 +1700,9 @@ pub(crate) mod imp {
         norms: &mut [T],
         tails: &mut [T],
         mut q: usize,
-        b_formed: bool,
     ) -> usize {
         let b = &mut scratch[..n * sb];
-        if !b_formed {
-            form_b::<S, T, FULL>(s, u, n, a, m, sb, b);
-        }
+        form_b::<S, T, FULL>(s, u, n, a, m, sb, b);
         // The columns' lengths, for the dependency test; `tails` holds the sums of squares
         // of the rows from `q` on, until this batch's first reflector changes them.
         let tails = &mut tails[..sb];
@@ -2251,6 +2246,47 @@ pub(crate) mod imp {
     }
 
     #[inline(always)]
+    pub fn forward_substitute<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &[T],
+        n: usize,
+        q: usize,
+        v: &mut [T],
+    ) {
+        // Column k of R (contiguous) against the solved head.
+        for k in 0..q {
+            let t = v[k] - dot(s, &r[k * n..k * n + k], &v[..k]);
+            v[k] = t / r[k * n + k];
+        }
+    }
+
+    #[inline(always)]
+    pub fn b_to_columns<S: Copy, T: Scalar + Lanes<S>>(
+        _s: S,
+        n: usize,
+        me: usize,
+        scratch: &mut [T],
+    ) {
+        // `equality_normal`'s stride for B.
+        let padded = me.next_multiple_of(T::WIDTH);
+        let sb = if padded_fits(n, padded) { padded } else { me };
+        let m = &mut scratch[..n * n];
+        // Rows to stride n, the last first (a row's new place is never below its old one,
+        // nor inside a row not yet moved).
+        if sb != n {
+            for i in (1..n).rev() {
+                m.copy_within(i * sb..i * sb + me, i * n);
+            }
+        }
+        // Then the leading n x me block transposed across the diagonal of the n x n square.
+        for c in 0..me {
+            for i in c + 1..n {
+                m.swap(c * n + i, i * n + c);
+            }
+        }
+    }
+
+    #[inline(always)]
     pub fn back_substitute<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
         r: &[T],
@@ -2378,7 +2414,6 @@ mod profile {
                 &mut scratch,
                 &mut norms,
                 &mut tails,
-                false,
             );
             assert_eq!(q, ME);
         });

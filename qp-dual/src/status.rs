@@ -511,10 +511,13 @@ pub struct Settings<T = f64> {
     /// start that lists only equalities): with `B = U^-T A'` (`P = U'U`),
     /// `lambda = (B'B)^-1 (b + B'U^-T q)` and `x = U^-1 (B lambda - U^-T q)`, by a Cholesky
     /// factorization of `B'B`. When no inequality is violated at that `x` the solve ends
-    /// there, without the Householder QR of `B`; otherwise the QR is made from the same `B`
-    /// and the loop starts from that `x`. Rows that are nearly dependent (a pivot of `B'B`
-    /// below `sqrt(eps)` of its diagonal entry) go to the QR, and a solve that fails after
-    /// the normal equations is made again by the QR alone. Default
+    /// there, without the Householder QR of `B`; otherwise the inequality loop runs in the
+    /// range space, on that factor: with `m_i = U^-T n_i` for each active row, it keeps
+    /// the Cholesky factor of `M'M` (a row appended on an add, rotations on a drop), not
+    /// the `J` of Goldfarb and Idnani. Rows that are nearly dependent (a pivot of `B'B`
+    /// below `sqrt(eps)` of its diagonal entry, or an entering row with less than
+    /// `eps^(1/4)` of its length outside the active rows' span) go to the QR, and a solve
+    /// that fails after the normal equations is made again by the QR alone. Default
     /// [`Real::DEFAULT_NORMAL_EQUATIONS`]: `true` for `f64`, `false` for `f32`.
     pub normal_equations: bool,
     scalar: PhantomData<fn() -> T>,

@@ -388,7 +388,6 @@ fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(),
         &mut scratch,
         &mut norms,
         &mut tails,
-        false,
     );
     if q != accepted.iter().filter(|&&b| b).count() || q > n {
         return Err(format!("q = {q} against {accepted:?}"));
@@ -499,31 +498,19 @@ fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), 
             t,
         )?;
     }
-    // The QR of the B left in the scratch is the QR made from scratch, bit for bit.
-    let qr = |scratch: &mut [T], formed: bool| {
-        let (mut r, mut tau) = (vec![T::ZERO; n * n], vec![T::ZERO; n]);
-        let (mut norms, mut tails, mut accepted) =
-            (vec![T::ZERO; n], vec![T::ZERO; n], vec![false; me]);
-        let dependency = T::from_f64(T::DEFAULT_DEPENDENCY);
-        let q = k.equality_qr(
-            &u,
-            n,
-            &a,
-            &mut r,
-            &mut tau,
-            &mut accepted,
-            dependency,
-            scratch,
-            &mut norms,
-            &mut tails,
-            formed,
-        );
-        (q, f64s(&r), f64s(&tau))
-    };
-    let taken_over = qr(&mut scratch, true);
-    let fresh = qr(&mut vec![T::ZERO; n * n], false);
-    if taken_over != fresh {
-        return Err(format!("the QR of the B left behind differs (me = {me})"));
+    // The B left in the scratch, as columns: column c is U^-T a_c.
+    k.b_to_columns(n, me, &mut scratch);
+    for c in 0..me {
+        let mut m = a[c * n..c * n + n].to_vec();
+        k.forward_solve(&u, n, &mut m, 0);
+        let scale = m.iter().fold(1.0f64, |s, v| s.max(v.to_f64().abs()));
+        close_all(
+            &format!("column {c} of B"),
+            &f64s(&scratch[c * n..c * n + n]),
+            &f64s(&m),
+            scale,
+            t,
+        )?;
     }
     // A copied row is refused.
     if me >= 2 {
@@ -609,6 +596,17 @@ fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String>
         let got: f64 = (i..qb).map(|c| r[c * n + i].to_f64() * v[c].to_f64()).sum();
         let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
         close("R (R^-1 b)", got, b[i].to_f64(), vmax * 4.0 * n as f64, t)?;
+    }
+    // forward_substitute solves R' v = b on the leading block.
+    let mut v = b.clone();
+    k.forward_substitute(&r, n, qb, &mut v);
+    for c in 0..qb {
+        let got: f64 = (0..=c).map(|i| r[c * n + i].to_f64() * v[i].to_f64()).sum();
+        let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
+        close("R' (R^-T b)", got, b[c].to_f64(), vmax * 4.0 * n as f64, t)?;
+    }
+    if v[qb..] != b[qb..] {
+        return Err("forward_substitute wrote past its block".into());
     }
     Ok(())
 }
