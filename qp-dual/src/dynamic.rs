@@ -267,6 +267,13 @@ mod tests {
         assert!(solver.workspace.state.by_normal_equations);
     }
 
+    /// `M x` for the row-major `m` with `n` columns.
+    fn times(m: &[f64], n: usize, x: &[f64]) -> Vec<f64> {
+        m.chunks_exact(n)
+            .map(|row| row.iter().zip(x).map(|(r, x)| r * x).sum())
+            .collect()
+    }
+
     /// Sides of the rows of `c` and bounds tight around `x0` (some absent): feasible at
     /// `x0`, and many violated at the equalities' solution, so that the loop adds and drops.
     fn tight_sides(
@@ -275,10 +282,7 @@ mod tests {
         n: usize,
         x0: &[f64],
     ) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-        let mi = c.len() / n;
-        let cx: Vec<f64> = (0..mi)
-            .map(|i| (0..n).map(|j| c[i * n + j] * x0[j]).sum())
-            .collect();
+        let cx = times(c, n, x0);
         let l = cx.iter().map(|v| v - 0.025 * (1.0 + rng.next())).collect();
         let u = cx.iter().map(|v| v + 0.025 * (1.0 + rng.next())).collect();
         let lb = x0
@@ -320,9 +324,7 @@ mod tests {
                 let c = rng.vec(mi * n);
                 // The equalities hold at x0, a feasible point of the sides below.
                 let x0 = rng.vec(n);
-                let b: Vec<f64> = (0..me)
-                    .map(|k| (0..n).map(|j| a[k * n + j] * x0[j]).sum())
-                    .collect();
+                let b = times(&a, n, &x0);
                 let base = Problem {
                     n,
                     p: &p,
@@ -414,9 +416,7 @@ mod tests {
             a[5 * n + j] = a[j] + 1e-7 * rng.next();
         }
         let x0 = rng.vec(n);
-        let b: Vec<f64> = (0..me)
-            .map(|k| (0..n).map(|j| a[k * n + j] * x0[j]).sum())
-            .collect();
+        let b = times(&a, n, &x0);
         let prob = Problem {
             n,
             p: &p,
