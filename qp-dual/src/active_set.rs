@@ -867,12 +867,11 @@ impl<T: Real> Work<'_, T> {
         let n = self.n;
         let q = self.state.n_active;
         let (n_eq, nr) = (self.state.n_eq, self.nr());
-        // w = R^-T b_A (forward substitution with R'), into dual_step.
+        // w = R^-T b_A, into dual_step.
         for k in 0..q {
-            let col = &self.r[k * n..k * n + k];
-            let s = rhs(prob, self.active[k]) - self.k.dot(col, &self.dual_step[..k]);
-            self.dual_step[k] = s / self.r[k * n + k];
+            self.dual_step[k] = rhs(prob, self.active[k]);
         }
+        self.k.forward_substitute(self.r, n, q, self.dual_step);
         // g = J' q, into d: U^-T, then Q', then J_r' on the reduced part (via tmp).
         self.d[..n].copy_from_slice(&prob.q[..n]);
         self.k.forward_solve(self.chol, n, self.d, 0);
@@ -930,13 +929,12 @@ impl<T: Real> Work<'_, T> {
     fn correct_primal(&mut self, prob: &Problem<T>) {
         let n = self.n;
         let q = self.state.n_active;
-        // w = R^-T r (forward substitution with R'), into d[..q]; no J_r part beyond q.
+        // w = R^-T r, into d[..q]; no J_r part beyond q.
         for k in 0..q {
             let c = self.active[k];
-            let col = &self.r[k * n..k * n + k];
-            let r = rhs(prob, c) - self.normal_dot_x(prob, c) - self.k.dot(col, &self.d[..k]);
-            self.d[k] = r / self.r[k * n + k];
+            self.d[k] = rhs(prob, c) - self.normal_dot_x(prob, c);
         }
+        self.k.forward_substitute(self.r, n, q, self.d);
         self.d[q..n].fill(T::ZERO);
         self.primal_from_coefficients();
         self.k.axpy(T::ONE, &self.tmp[..n], self.x);

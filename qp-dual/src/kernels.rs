@@ -1648,6 +1648,14 @@ pub(crate) mod imp {
         (n + 1) * padded <= n * n
     }
 
+    /// The stride of the `B` that [`equality_normal`] leaves (and [`b_to_columns`] reads),
+    /// when its rows are padded to whole vectors: `me` rounded up, where it fits.
+    #[inline(always)]
+    fn padded_b<S: Copy, T: Lanes<S>>(n: usize, me: usize) -> Option<usize> {
+        let padded = me.next_multiple_of(T::WIDTH);
+        padded_fits(n, padded).then_some(padded)
+    }
+
     /// `B = U^-T A'` for the `m` rows `a`, into the row-major `b` (`n` rows, stride `sb`).
     #[inline(always)]
     fn form_b<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
@@ -1800,14 +1808,16 @@ pub(crate) mod imp {
         }
         // The layout of `equality_qr`'s first batch (`padded_fits` gives `sb < n` when it
         // pads, so `lambda` has room for the padded row).
-        let padded = me.next_multiple_of(T::WIDTH);
         let a = &a[..me * n];
-        let sb = if padded_fits(n, padded) {
-            form_b::<S, T, true>(s, u, n, a, me, padded, &mut scratch[..n * padded]);
-            padded
-        } else {
-            form_b::<S, T, false>(s, u, n, a, me, me, &mut scratch[..n * me]);
-            me
+        let sb = match padded_b::<S, T>(n, me) {
+            Some(padded) => {
+                form_b::<S, T, true>(s, u, n, a, me, padded, &mut scratch[..n * padded]);
+                padded
+            }
+            None => {
+                form_b::<S, T, false>(s, u, n, a, me, me, &mut scratch[..n * me]);
+                me
+            }
         };
         let bm = &scratch[..n * sb];
         gram_upper(s, bm, n, sb, me, &mut gram[..me * me]);
@@ -2267,9 +2277,7 @@ pub(crate) mod imp {
         me: usize,
         scratch: &mut [T],
     ) {
-        // `equality_normal`'s stride for B.
-        let padded = me.next_multiple_of(T::WIDTH);
-        let sb = if padded_fits(n, padded) { padded } else { me };
+        let sb = padded_b::<S, T>(n, me).unwrap_or(me);
         let m = &mut scratch[..n * n];
         // Rows to stride n, the last first (a row's new place is never below its old one,
         // nor inside a row not yet moved).
