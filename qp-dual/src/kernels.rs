@@ -581,6 +581,22 @@ pub(crate) mod imp {
         }
     }
 
+    /// Calls `$f::<S, T, NV, ..>(args)` with `NV = $len.div_ceil(WIDTH)` as a constant and
+    /// returns its result from the enclosing function, when `NV` is 1 to
+    /// [`REGISTER_VECTORS`]; otherwise does nothing (the caller's general loop follows).
+    macro_rules! in_registers {
+        (@ $len:expr, $f:ident::<$S:ident, $T:ident> $args:tt; $($nv:literal)*) => {
+            match $len.div_ceil(<$T as Lanes<$S>>::WIDTH) {
+                $($nv => return $f::<$S, $T, $nv> $args,)*
+                _ => {}
+            }
+        };
+        // 1 to REGISTER_VECTORS.
+        ($len:expr, $f:ident::<$S:ident, $T:ident> $args:tt) => {
+            in_registers!(@ $len, $f::<$S, $T> $args; 1 2 3 4 5 6 7 8 9 10)
+        };
+    }
+
     #[inline(always)]
     pub fn combine_columns<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -589,6 +605,7 @@ pub(crate) mod imp {
         v: &[T],
         out: &mut [T],
     ) {
+        in_registers!(len, combine_in_registers::<S, T>(s, m, len, v, out));
         let out = &mut out[..len];
         out.fill(T::ZERO);
         let mut c = 0;
@@ -602,6 +619,29 @@ pub(crate) mod imp {
         if c < v.len() {
             axpy(s, v[c], &m[c * len..c * len + len], out);
         }
+    }
+
+    /// [`combine_columns`] with `out` held in `NV` vectors (the last one masked): a column
+    /// is a splat and `NV` FMAs. The sums are the same, column by column in order, as the
+    /// general loop's; that one loaded and stored `out` for every pair of columns (on
+    /// dense 38/24/8, 14 instructions a vector and a fifth of the inequality phase).
+    #[inline(always)]
+    fn combine_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        m: &[T],
+        len: usize,
+        v: &[T],
+        out: &mut [T],
+    ) {
+        let mask = T::vmask(s, len - (NV - 1) * T::WIDTH);
+        let mut acc = [T::vzero(s); NV];
+        for (col, &f) in m.chunks_exact(len).zip(v) {
+            let f = T::vsplat(s, f);
+            for (t, a) in acc.iter_mut().enumerate() {
+                *a = T::vmul_add(s, f, vector_of_block::<S, T, NV>(s, col, t, mask), *a);
+            }
+        }
+        T::vstore_block::<NV, false>(s, &mut out[..len], mask, &acc);
     }
 
     /// Most vectors a register-blocked loop keeps in registers. 8 ran 10 to 15 % fewer
@@ -1017,22 +1057,6 @@ pub(crate) mod imp {
             _ => out = dots(s, [row(0), row(1), row(2), row(3)], x),
         }
         out
-    }
-
-    /// Calls `$f::<S, T, NV, ..>(args)` with `NV = $len.div_ceil(WIDTH)` as a constant and
-    /// returns its result from the enclosing function, when `NV` is 1 to
-    /// [`REGISTER_VECTORS`]; otherwise does nothing (the caller's general loop follows).
-    macro_rules! in_registers {
-        (@ $len:expr, $f:ident::<$S:ident, $T:ident> $args:tt; $($nv:literal)*) => {
-            match $len.div_ceil(<$T as Lanes<$S>>::WIDTH) {
-                $($nv => return $f::<$S, $T, $nv> $args,)*
-                _ => {}
-            }
-        };
-        // 1 to REGISTER_VECTORS.
-        ($len:expr, $f:ident::<$S:ident, $T:ident> $args:tt) => {
-            in_registers!(@ $len, $f::<$S, $T> $args; 1 2 3 4 5 6 7 8 9 10)
-        };
     }
 
     /// Calls `$f::<S, T, NV, B>(args)` for each block `B` listed that is below `NV` (a
@@ -2279,6 +2303,7 @@ pub(crate) mod imp {
     ) {
         let sb = padded_b::<S, T>(n, me).unwrap_or(me);
         let m = &mut scratch[..n * n];
+        assert!(me <= n);
         // Rows to stride n, the last first (a row's new place is never below its old one,
         // nor inside a row not yet moved).
         if sb != n {
@@ -2286,10 +2311,15 @@ pub(crate) mod imp {
                 m.copy_within(i * sb..i * sb + me, i * n);
             }
         }
-        // Then the leading n x me block transposed across the diagonal of the n x n square.
+        // Then the leading n x me block transposed across the diagonal of the n x n square:
+        // row c's entries right of the diagonal trade places with column c's below it, the
+        // rows below taken as whole rows (no index checked per entry: with `swap` at two
+        // computed indices, half of the 12 instructions an entry were bounds checks).
         for c in 0..me {
-            for i in c + 1..n {
-                m.swap(c * n + i, i * n + c);
+            let (top, below) = m.split_at_mut((c + 1) * n);
+            let right = &mut top[c * n + c + 1..];
+            for (v, row) in right.iter_mut().zip(below.chunks_exact_mut(n)) {
+                core::mem::swap(v, &mut row[c]);
             }
         }
     }

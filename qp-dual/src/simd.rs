@@ -331,7 +331,18 @@ pub(crate) trait Kernel {
 #[inline(always)]
 pub(crate) fn dispatch<K: Kernel>(isa: Isa, kernel: K) -> K::Output {
     match isa {
-        Isa::Portable => kernel.run(Portable),
+        Isa::Portable => {
+            // Out of line in unoptimised builds: there every temporary of the inlined
+            // kernels keeps its own stack slot, and the caller's frame took them all (800 KB
+            // for the normal equations, on top of the SIMD function's own), enough to
+            // overflow a 2 MB thread stack. Inlined when optimised (no cost to the call).
+            #[cfg_attr(debug_assertions, inline(never))]
+            #[cfg_attr(not(debug_assertions), inline(always))]
+            fn portable<K: Kernel>(kernel: K) -> K::Output {
+                kernel.run(Portable)
+            }
+            portable(kernel)
+        }
         #[cfg(target_arch = "x86_64")]
         Isa::Avx2(token) => {
             #[target_feature(enable = "avx2,fma")]

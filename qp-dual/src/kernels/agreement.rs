@@ -212,9 +212,18 @@ fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> 
         close("gemv_t_abs |.|", out_abs[j].to_f64(), want_abs, want_abs, t)?;
     }
 
-    // Column-major m with stride n, `rows` columns.
-    let mut out = vec![T::ZERO; n];
+    // Column-major m with stride n, `rows` columns; `out` overwritten (its old NaNs gone)
+    // and nothing written past its n entries.
+    let mut out = vec![T::from_f64(f64::NAN); n + 3];
     k.combine_columns(&m, n, &y, &mut out);
+    if !out[n..].iter().all(|v| v.is_nan()) {
+        return Err(format!("combine_columns wrote past {n} entries"));
+    }
+    let mut none = vec![T::from_f64(f64::NAN); n];
+    k.combine_columns(&m, n, &[], &mut none);
+    if !none.iter().all(|&v| v == T::ZERO) {
+        return Err("combine_columns of no columns is not zero".into());
+    }
     for i in 0..n {
         let terms: Vec<f64> = (0..rows).map(|c| yf[c] * mf[c * n + i]).collect();
         let want: f64 = terms.iter().sum();
@@ -499,19 +508,7 @@ fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), 
         )?;
     }
     // The B left in the scratch, as columns: column c is U^-T a_c.
-    k.b_to_columns(n, me, &mut scratch);
-    for c in 0..me {
-        let mut m = a[c * n..c * n + n].to_vec();
-        k.forward_solve(&u, n, &mut m, 0);
-        let scale = m.iter().fold(1.0f64, |s, v| s.max(v.to_f64().abs()));
-        close_all(
-            &format!("column {c} of B"),
-            &f64s(&scratch[c * n..c * n + n]),
-            &f64s(&m),
-            scale,
-            t,
-        )?;
-    }
+    columns_are_b(k, &u, n, &a, &mut scratch, t)?;
     // A copied row is refused.
     if me >= 2 {
         let mut copied = a.clone();
@@ -523,6 +520,74 @@ fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), 
     Ok(())
 }
 both!(equality_normal_solves_on_the_equalities, normal_equations);
+
+fn columns_of_b<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    // Every number of rows (the tiles of b_to_columns' transpose end anywhere in the square
+    // and in the rows below it), on the B the normal equations leave.
+    let p: Vec<T> = spd(n, rng);
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .unwrap();
+    let (mut scratch, mut gram) = (vec![T::ZERO; n * n], vec![T::ZERO; n * n]);
+    let (mut lambda, mut x) = (vec![T::ZERO; n], vec![T::ZERO; n]);
+    let (mut tmp, mut diag) = (vec![T::ZERO; n], vec![T::ZERO; n]);
+    for me in 1..=n {
+        // Rows far apart (n added to each row's own entry), for f32 with me = n too.
+        let mut a: Vec<T> = rng.vec(me * n);
+        for c in 0..me {
+            a[c * n + c] += T::from_f64(n as f64);
+        }
+        let (b, q): (Vec<T>, Vec<T>) = (rng.vec(me), rng.vec(n));
+        let tolerance = T::EPSILON.sqrt();
+        if !k.equality_normal(
+            &u,
+            n,
+            &a,
+            &b,
+            &q,
+            tolerance,
+            &mut scratch,
+            &mut gram,
+            &mut lambda,
+            &mut x,
+            &mut tmp,
+            &mut diag,
+        ) {
+            return Err(format!("declined {me} rows kept apart"));
+        }
+        columns_are_b(k, &u, n, &a, &mut scratch, tol::<T>(n, 1e3))
+            .map_err(|e| format!("me = {me}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// After [`Kernels::equality_normal`] on the rows `a` (`me = a.len() / n`): `b_to_columns`
+/// leaves column `c` of `B`, `U^-T a_c`, as row `c` of the scratch (stride `n`).
+fn columns_are_b<T: Real>(
+    k: Kernels,
+    u: &[T],
+    n: usize,
+    a: &[T],
+    scratch: &mut [T],
+    t: f64,
+) -> Result<(), String> {
+    let me = a.len() / n;
+    k.b_to_columns(n, me, scratch);
+    for c in 0..me {
+        let mut m = a[c * n..c * n + n].to_vec();
+        k.forward_solve(u, n, &mut m, 0);
+        let scale = m.iter().fold(1.0f64, |s, v| s.max(v.to_f64().abs()));
+        close_all(
+            &format!("column {c} of B"),
+            &f64s(&scratch[c * n..c * n + n]),
+            &f64s(&m),
+            scale,
+            t,
+        )?;
+    }
+    Ok(())
+}
+both!(b_to_columns_gives_each_column_of_b, columns_of_b);
 
 fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
     // rotate_into_first keeps J d and zeroes d after `first`.
