@@ -20,7 +20,8 @@
 //! 1. factor `P` (unless reused);
 //! 2. on a cold start ([`Settings::normal_equations`]), `x, lambda` of the equalities by
 //!    their normal equations ([`Work::equalities_by_normal`]): with `B = U^-T A'`, a
-//!    Cholesky of `B'B` instead of the QR of `B`. If no row is violated at that `x`, go to
+//!    Cholesky of `B'B` instead of the QR of `B` (with no equalities, the unconstrained
+//!    minimiser `-P^-1 q`). If no row is violated at that `x`, go to
 //!    step 6: the QR is never made. Otherwise the loop (step 5) starts from that `x` in
 //!    the range space ([`Work::enter_range_space`]): no `J`, but `M = U^-T N_A` and `R`
 //!    with `R'R = M'M`, the Cholesky factor the normal equations left; a row nearly
@@ -978,14 +979,38 @@ impl<T: Real> Work<'_, T> {
     }
 
     /// Phase 1 by the normal equations ([`Kernels::equality_normal`]): `x` and the
-    /// multipliers of all `1 <= me <= n` equalities, with no `R` made. False (nothing
-    /// changed but the scratch) when the kernel declines: nearly dependent rows, left to the
-    /// QR's own test.
+    /// multipliers of all `me <= n` equalities (none: `x = -P^-1 q`), with no `R` made.
+    /// False (nothing changed but the scratch) when the kernel declines: nearly dependent
+    /// rows, left to the QR's own test.
     fn equalities_by_normal(&mut self, prob: &Problem<T>) -> bool {
         let (n, me) = (self.n, prob.me());
-        if me == 0 || me > n {
+        if me > n {
             return false;
         }
+        if me == 0 {
+            // No equalities: the unconstrained minimiser `x = -U^-1 U^-T q`, and the range
+            // space starts empty (no J is formed, as the QR's loop would).
+            self.x[..n].copy_from_slice(&prob.q[..n]);
+            self.k.forward_solve(self.chol, n, self.x, 0);
+            for v in &mut self.x[..n] {
+                *v = -*v;
+            }
+            self.k.backward_solve(self.chol, n, self.x);
+        } else if !self.normal_solve(prob) {
+            return false;
+        }
+        self.state.iterations += me;
+        self.state.n_active = me;
+        self.state.n_eq = me;
+        self.state.j_formed = false;
+        self.state.by_normal_equations = true;
+        true
+    }
+
+    /// The `1 <= me <= n` equalities by [`Kernels::equality_normal`] (`B` left in `j`, the
+    /// Cholesky factor of `B'B` in `r`), all made active; false when the kernel declines.
+    fn normal_solve(&mut self, prob: &Problem<T>) -> bool {
+        let (n, me) = (self.n, prob.me());
         let solved = self.k.equality_normal(
             self.chol,
             n,
@@ -1007,11 +1032,6 @@ impl<T: Real> Work<'_, T> {
             self.active[i] = Constraint::Equality(i);
             self.eq_flags[i] |= LOWER | UPPER;
         }
-        self.state.iterations += me;
-        self.state.n_active = me;
-        self.state.n_eq = me;
-        self.state.j_formed = false;
-        self.state.by_normal_equations = true;
         true
     }
 
@@ -1021,7 +1041,9 @@ impl<T: Real> Work<'_, T> {
     /// the `R` the QR of `B` would give, up to the signs of its rows.
     fn enter_range_space(&mut self, me: usize) {
         let n = self.n;
-        self.k.b_to_columns(n, me, self.j);
+        if me > 0 {
+            self.k.b_to_columns(n, me, self.j);
+        }
         // Column k of R is row k of the factor's lower triangle (`L = U'`), the last first
         // (a row's new place is never below its old one).
         for k in (0..me).rev() {

@@ -318,6 +318,9 @@ mod tests {
             (38, 24, 8),
             (10, 2, 24),
             (16, 8, 16),
+            // No equalities: the range space from the unconstrained minimiser.
+            (12, 0, 10),
+            (20, 0, 30),
         ] {
             for _ in 0..4 {
                 let (p, q, a, _) = data(&mut rng, n, me);

@@ -510,7 +510,8 @@ pub struct Settings<T = f64> {
     /// Try the equalities by their normal equations first (on a cold start, or a warm
     /// start that lists only equalities): with `B = U^-T A'` (`P = U'U`),
     /// `lambda = (B'B)^-1 (b + B'U^-T q)` and `x = U^-1 (B lambda - U^-T q)`, by a Cholesky
-    /// factorization of `B'B`. When no inequality is violated at that `x` the solve ends
+    /// factorization of `B'B` (with no equalities, `x = -P^-1 q`, the same start without
+    /// a factor). When no inequality is violated at that `x` the solve ends
     /// there, without the Householder QR of `B`; otherwise the inequality loop runs in the
     /// range space, on that factor: with `m_i = U^-T n_i` for each active row, it keeps
     /// the Cholesky factor of `M'M` (a row appended on an add, rotations on a drop), not

@@ -6,6 +6,8 @@
 //!   conditions, so each file's embedded `"solution"` is the known optimum. `P` has condition
 //!   number 1e3; the 12/6/10 rows are two-sided, three of them active at the optimum (the
 //!   38/24/8 problems have four).
+//! - `dense_26_0_24.json`: eight of 26 variables and 24 two-sided rows, no equalities,
+//!   eight rows active: the inequality loop alone.
 //! - `balance_fo_12_6_8.json`, `balance_mo_26_18_0.json`, `balance_nonseq_38_24_8.json`:
 //!   eight real QPs each (every 37th step) from `balance table3 --dump-qps DIR` (row 4 for FO
 //!   and MO, row 5 for the non-sequential QP), when `--dumps DIR` is given.
@@ -132,7 +134,13 @@ fn main() {
     }
     std::fs::create_dir_all(&out).expect("output directory");
     let mut rng = SplitMix64::new(20261215);
-    for (n, me, mi, active) in [(12, 6, 10, 3), (26, 18, 0, 0), (38, 24, 8, 4)] {
+    // (The inequality-only shape last: the three before it keep their streams.)
+    for (n, me, mi, active) in [
+        (12, 6, 10, 3),
+        (26, 18, 0, 0),
+        (38, 24, 8, 4),
+        (26, 0, 24, 8),
+    ] {
         let problems = (0..COUNT)
             .map(|_| planted(&mut rng, n, me, mi, active))
             .collect();
