@@ -522,8 +522,8 @@ fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), 
 both!(equality_normal_solves_on_the_equalities, normal_equations);
 
 fn columns_of_b<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
-    // Every number of rows (the tiles of b_to_columns' transpose end anywhere in the square
-    // and in the rows below it), on the B the normal equations leave.
+    // Every number of rows (the transpose's square part and the rows below it of every
+    // size, padded or not), on the B the normal equations leave.
     let p: Vec<T> = spd(n, rng);
     let mut u = vec![T::ZERO; n * n];
     k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
