@@ -1370,12 +1370,10 @@ impl<T: Real> Work<'_, T> {
     }
 
     /// Largest violation of any row side, and largest distance of an active row from its
-    /// side (complementarity), each over its tolerance: at most 1 passes.
+    /// side (complementarity), each over its tolerance: at most 1 passes. For a finite `x`
+    /// ([`Work::finish`] checks it first).
     fn primal_residual(&mut self, prob: &Problem<T>, settings: &Settings<T>) -> T {
         let n = self.n;
-        if !self.k.all_finite(&self.x[..n]) {
-            return T::INFINITY;
-        }
         let test = self.primal_test(settings);
         self.k.gemv(prob.a, n, prob.me(), self.x, self.eq_value);
         self.k.gemv(prob.c, n, prob.mi(), self.x, self.ineq_value);
@@ -1383,7 +1381,8 @@ impl<T: Real> Work<'_, T> {
         for k in 0..self.state.n_active {
             let c = self.active[k];
             let (value, norm) = match c {
-                Constraint::Equality(i) => (self.eq_value[i], self.eq_norm[i]),
+                // (The loop over all equalities below makes the same test.)
+                Constraint::Equality(_) => continue,
                 Constraint::IneqLower(i) => (self.ineq_value[i], self.ineq_norm[i]),
                 Constraint::IneqUpper(i) => (-self.ineq_value[i], self.ineq_norm[i]),
                 Constraint::BoundLower(j) => (self.x[j], T::ONE),

@@ -2287,8 +2287,27 @@ pub(crate) mod imp {
         q: usize,
         v: &mut [T],
     ) {
-        // Column k of R (contiguous) against the solved head.
-        for k in 0..q {
+        // Four unknowns a step: their columns of R (contiguous) against the solved head in
+        // one pass (four independent sums, each vector of the head loaded once), then the
+        // 4 x 4 triangle among them. One dot a row made a serial chain of a dot, its
+        // horizontal sum and a division per unknown.
+        let v = &mut v[..q];
+        let mut k0 = 0;
+        while k0 + 4 <= q {
+            let (head, rest) = v.split_at_mut(k0);
+            let cols: [&[T]; 4] = core::array::from_fn(|j| &r[(k0 + j) * n..(k0 + j) * n + k0]);
+            let sums = dots::<S, T, 4>(s, cols, head);
+            for j in 0..4 {
+                let col = &r[(k0 + j) * n + k0..(k0 + j) * n + k0 + j + 1];
+                let mut t = rest[j] - sums[j];
+                for i in 0..j {
+                    t -= col[i] * rest[i];
+                }
+                rest[j] = t / col[j];
+            }
+            k0 += 4;
+        }
+        for k in k0..q {
             let t = v[k] - dot(s, &r[k * n..k * n + k], &v[..k]);
             v[k] = t / r[k * n + k];
         }
