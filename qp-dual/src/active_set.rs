@@ -672,21 +672,25 @@ impl<T: Real> Work<'_, T> {
         let test = self.primal_test(settings);
         let mut best: Option<Constraint> = None;
         let mut worst = T::ZERO;
-        self.k.gemv(prob.c, n, prob.mi(), self.x, self.ineq_value);
-        for i in 0..prob.mi() {
-            if self.ineq_flags[i] & (LOWER | UPPER) != 0 {
+        let mi = prob.mi();
+        self.k.gemv(prob.c, n, mi, self.x, self.ineq_value);
+        // Zipped, so that no index is checked per row. A side is tested only when it is
+        // crossed at all (the tolerance is never negative: `Settings::validate`), which
+        // settles most rows with two subtractions and two comparisons.
+        let rows = (self.ineq_flags[..mi].iter().zip(&self.ineq_value[..mi]))
+            .zip(prob.l[..mi].iter().zip(&prob.u[..mi]))
+            .zip(&self.ineq_norm[..mi]);
+        for (i, (((&flags, &cx), (&lo, &hi)), &norm)) in rows.enumerate() {
+            if flags & (LOWER | UPPER) != 0 {
                 continue;
             }
-            let (lo, hi) = (prob.l[i], prob.u[i]);
-            let norm = self.ineq_norm[i];
-            let cx = self.ineq_value[i];
-            if has_lower(lo) && test.violated(lo - cx, lo, norm) {
+            if lo - cx > T::ZERO && has_lower(lo) && test.violated(lo - cx, lo, norm) {
                 let v = scaled(lo - cx, norm);
                 if v > worst {
                     worst = v;
                     best = Some(Constraint::IneqLower(i));
                 }
-            } else if has_upper(hi) && test.violated(cx - hi, hi, norm) {
+            } else if cx - hi > T::ZERO && has_upper(hi) && test.violated(cx - hi, hi, norm) {
                 let v = scaled(cx - hi, norm);
                 if v > worst {
                     worst = v;
@@ -701,12 +705,16 @@ impl<T: Real> Work<'_, T> {
                 }
                 let xj = self.x[j];
                 let (lo, hi) = (prob.lb[j], prob.ub[j]);
-                if has_lower(lo) && test.violated(lo - xj, lo, T::ONE) {
+                if lo - xj > T::ZERO && has_lower(lo) && test.violated(lo - xj, lo, T::ONE) {
                     if lo - xj > worst {
                         worst = lo - xj;
                         best = Some(Constraint::BoundLower(j));
                     }
-                } else if has_upper(hi) && test.violated(xj - hi, hi, T::ONE) && xj - hi > worst {
+                } else if xj - hi > T::ZERO
+                    && has_upper(hi)
+                    && test.violated(xj - hi, hi, T::ONE)
+                    && xj - hi > worst
+                {
                     worst = xj - hi;
                     best = Some(Constraint::BoundUpper(j));
                 }
