@@ -1320,10 +1320,12 @@ impl<T: Real> Work<'_, T> {
         self.state.objective = objective;
         // A NaN or infinity anywhere in the answer is never "optimal" (folds with `max`
         // below would silently drop a NaN).
+        // (Without a finite bound no bound is ever active: `y_bounds` stays zero.)
+        let bounds = self.state.finite_bounds;
         let finite = self.k.all_finite(&self.x[..n])
             && self.k.all_finite(&self.y_eq[..prob.me()])
             && self.k.all_finite(&self.y_ineq[..prob.mi()])
-            && self.k.all_finite(&self.y_bounds[..n])
+            && (!bounds || self.k.all_finite(&self.y_bounds[..n]))
             && objective.is_finite();
         if !finite {
             return Err(SolveError::Inaccurate {
@@ -1337,10 +1339,12 @@ impl<T: Real> Work<'_, T> {
             .gemv_t_abs(prob.a, n, &self.y_eq[..prob.me()], res, abs);
         self.k
             .gemv_t_abs(prob.c, n, &self.y_ineq[..prob.mi()], res, abs);
-        for j in 0..n {
-            let y = self.y_bounds[j];
-            res[j] += y;
-            abs[j] += y.abs();
+        if bounds {
+            for j in 0..n {
+                let y = self.y_bounds[j];
+                res[j] += y;
+                abs[j] += y.abs();
+            }
         }
         let residual = self.k.max_abs(res);
         let scale = self.k.max_abs(abs);
