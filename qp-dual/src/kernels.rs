@@ -924,11 +924,68 @@ pub(crate) mod imp {
 
     #[inline(always)]
     pub fn validate<S: Copy, T: Real + Lanes<S>>(
-        _: S,
+        s: S,
         prob: &Problem<T>,
         check_hessian: bool,
     ) -> Result<(), InputError> {
-        prob.validate(check_hessian)
+        prob.validate_with(check_hessian, |n, p| symmetric_fast(s, n, p))
+    }
+
+    /// [`problem::hessian_fast_check`](crate::problem::hessian_fast_check) a vector at a
+    /// time where vectors have four lanes: each 4 x 4 block on and below the diagonal
+    /// against the transpose of its mirror image, the last `n % 4` rows four entries at a
+    /// time against their gathered column. On FO (12 variables) the scalar check took 0.8k
+    /// of a solve's 16.8k instructions, and this one about 0.3k less.
+    #[inline(always)]
+    fn symmetric_fast<S: Copy, T: Real + Lanes<S>>(s: S, n: usize, p: &[T]) -> bool {
+        if <T as Lanes<S>>::WIDTH != 4 || n < 4 || p.len() != n * n {
+            return crate::problem::hessian_fast_check(n, p);
+        }
+        let block = |at: usize| -> [V<S, T>; 4] {
+            let rows = &p[at..at + 3 * n + 4];
+            core::array::from_fn(|r| T::vload(s, &rows[r * n..]))
+        };
+        // The sum of squared differences (two sums, so that consecutive FMAs do not wait
+        // on each other) and the largest entry, four lanes at a time.
+        let mut acc = [T::vzero(s); 2];
+        let mut big = T::vzero(s);
+        let mut pair = |a: V<S, T>, b: V<S, T>, k: usize| {
+            let d = T::vsub(s, a, b);
+            acc[k] = T::vmul_add(s, d, d, acc[k]);
+            big = T::vmax(s, big, T::vmax(s, T::vabs(s, a), T::vabs(s, b)));
+        };
+        let whole = n / 4 * 4;
+        for i0 in (0..whole).step_by(4) {
+            for j0 in (0..=i0).step_by(4) {
+                let low = block(i0 * n + j0);
+                let up = T::vtranspose4(s, block(j0 * n + i0));
+                for r in 0..4 {
+                    pair(low[r], up[r], r % 2);
+                }
+            }
+        }
+        // The last `n % 4` rows: four entries at a time against their column (gathered),
+        // the last few alone.
+        let rows = p.chunks_exact(n);
+        let mut tail = (T::ZERO, T::ZERO);
+        for (i, row) in rows.clone().enumerate().skip(whole) {
+            let mut column = [T::ZERO; 4];
+            let mut above = rows.clone();
+            for (k, c) in row[..whole].chunks_exact(4).enumerate() {
+                for (v, r) in column.iter_mut().zip(&mut above) {
+                    *v = r[i];
+                }
+                pair(T::vload(s, c), T::vload(s, &column), k % 2);
+            }
+            for (&a, r) in row[whole..=i].iter().zip(above) {
+                let b = r[i];
+                tail.0 += (a - b) * (a - b);
+                tail.1 = tail.1.max(a.abs()).max(b.abs());
+            }
+        }
+        let sum = T::vsum(s, T::vadd(s, acc[0], acc[1])) + tail.0;
+        let scale = T::vmax_lane(s, big).max(tail.1);
+        crate::problem::symmetric_enough(scale, sum)
     }
 
     #[inline(always)]

@@ -142,9 +142,21 @@ impl<T: Real> Problem<'_, T> {
     // the solve's instruction set (AVX2 took 2 to 2.6 % off the instructions of a solve).
     #[inline(always)]
     pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
+        self.validate_with(check_hessian, hessian_fast_check)
+    }
+
+    /// [`validate`](Self::validate) with `fast_check(n, P)` as the one-pass check of `P`
+    /// (the kernels' own, a vector at a time): `true` only if `P` is finite and symmetric to
+    /// the tolerance of [`check_symmetric`]; `false` sends it to the exact checks.
+    #[inline(always)]
+    pub(crate) fn validate_with(
+        &self,
+        check_hessian: bool,
+        fast_check: impl FnOnce(usize, &[T]) -> bool,
+    ) -> Result<(), InputError> {
         let n = self.n;
         self.check_lengths()?;
-        if check_hessian && !hessian_fast_check(n, self.p) {
+        if check_hessian && !fast_check(n, self.p) {
             check_finite(Field::P, self.p)?;
             check_symmetric(n, self.p)?;
         }
@@ -199,7 +211,7 @@ fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
 /// above it, row by row, so that no load is strided). `false` means "not shown here": the
 /// two exact checks then find and name the offending entry.
 #[inline(always)]
-fn hessian_fast_check<T: Real>(n: usize, p: &[T]) -> bool {
+pub(crate) fn hessian_fast_check<T: Real>(n: usize, p: &[T]) -> bool {
     // The largest entry and the sum of squared differences of mirrored entries: a NaN or
     // an infinity anywhere makes the sum NaN or infinite (the diagonal included, where
     // `a - a` is NaN for them), so the test below fails for it.
@@ -251,6 +263,13 @@ fn hessian_fast_check<T: Real>(n: usize, p: &[T]) -> bool {
     }
     let scale = big[0].max(big[1]).max(big[2].max(big[3]));
     let sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    symmetric_enough(scale, sum)
+}
+
+/// The verdict of a one-pass check of `P`: `scale` its largest entry, `sum` the sum of
+/// squared differences of mirrored entries (NaN or infinite for a NaN or an infinity).
+#[inline(always)]
+pub(crate) fn symmetric_enough<T: Real>(scale: T, sum: T) -> bool {
     let tol = symmetry_tolerance(scale);
     // Only while tol^2 neither underflows nor overflows: else the squares can hide a
     // difference (1e-300 squares to 0, 1e300 to inf = tol^2).

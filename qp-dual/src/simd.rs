@@ -76,6 +76,14 @@ pub trait Lanes<S: Copy>: Copy + Sized {
     fn vsum(s: S, v: Self::V) -> Self;
     /// The largest lane.
     fn vmax_lane(s: S, v: Self::V) -> Self;
+    /// The 4 x 4 transpose of four vectors of four lanes (lane `c` of `out[r]` is lane `r`
+    /// of `v[c]`). Only for `WIDTH == 4`: kernels test `WIDTH` before they call it (a
+    /// constant, so the other instruction sets never compile a call); panics otherwise.
+    #[inline(always)]
+    fn vtranspose4(s: S, v: [Self::V; 4]) -> [Self::V; 4] {
+        let _ = (s, v);
+        unreachable!("vtranspose4 needs vectors of four lanes")
+    }
 }
 
 /// The portable instruction set: arrays of four lanes in plain arithmetic.
@@ -217,6 +225,10 @@ macro_rules! portable {
             fn vmax_lane(_: Portable, v: Self::V) -> Self {
                 let f = |u: $t, v: $t| if v > u { v } else { u };
                 f(f(v[0], v[2]), f(v[1], v[3]))
+            }
+            #[inline(always)]
+            fn vtranspose4(_: Portable, v: [Self::V; 4]) -> [Self::V; 4] {
+                core::array::from_fn(|r| [v[0][r], v[1][r], v[2][r], v[3][r]])
             }
         }
     };
@@ -631,6 +643,23 @@ mod x86 {
             unsafe {
                 let s = _mm_max_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
                 _mm_cvtsd_f64(_mm_max_sd(s, _mm_unpackhi_pd(s, s)))
+            }
+        }
+        #[inline(always)]
+        fn vtranspose4(_: Avx2, v: [__m256d; 4]) -> [__m256d; 4] {
+            // SAFETY: see above.
+            unsafe {
+                // Pairs of rows interleaved, then the 128-bit halves exchanged.
+                let a = _mm256_unpacklo_pd(v[0], v[1]); // v0[0] v1[0] v0[2] v1[2]
+                let b = _mm256_unpackhi_pd(v[0], v[1]); // v0[1] v1[1] v0[3] v1[3]
+                let c = _mm256_unpacklo_pd(v[2], v[3]);
+                let d = _mm256_unpackhi_pd(v[2], v[3]);
+                [
+                    _mm256_permute2f128_pd(a, c, 0x20),
+                    _mm256_permute2f128_pd(b, d, 0x20),
+                    _mm256_permute2f128_pd(a, c, 0x31),
+                    _mm256_permute2f128_pd(b, d, 0x31),
+                ]
             }
         }
     }

@@ -720,3 +720,51 @@ fn every_isa_this_cpu_has_is_tested() {
         assert!(names.iter().any(|n| n.starts_with("Avx512")), "{names:?}");
     }
 }
+
+/// The validation of `P` on every instruction set (the vector one-pass check where vectors
+/// have four lanes, then the exact checks): a symmetric `P` passes at every size around
+/// the 4 x 4 blocks, and one entry off by ten times the tolerance, a NaN or an infinity at
+/// any position is refused, naming `P`.
+fn hessian_checks<T: Real>(k: Kernels, n: usize, _: &mut Rng) -> Result<(), String> {
+    if n > 13 && n != 38 {
+        return Ok(());
+    }
+    let mut p = vec![T::ZERO; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let v = T::from_f64(((i * 7 + j * 3) % 11) as f64 - 5.0 + 0.25 * j as f64);
+            p[i * n + j] = v;
+            p[j * n + i] = v;
+        }
+    }
+    let q = vec![T::ZERO; n];
+    let prob = |p: &[T]| -> Result<(), InputError> {
+        let prob = Problem {
+            n,
+            p,
+            q: &q,
+            ..Problem::EMPTY
+        };
+        k.validate(&prob, true)
+    };
+    prob(&p).map_err(|e| format!("symmetric P refused: {e:?}"))?;
+    let big = p.iter().fold(0.0f64, |m, v| m.max(v.to_f64().abs()));
+    let tol = crate::SYMMETRY_TOLERANCE.max(1e3 * T::EPSILON.to_f64()) * big;
+    for at in 0..n * n {
+        let (i, j) = (at / n, at % n);
+        let off = T::from_f64(p[at].to_f64() + 10.0 * tol);
+        for bad in [T::from_f64(f64::NAN), T::INFINITY, off] {
+            if i == j && bad.is_finite() {
+                continue; // a changed diagonal entry is still symmetric
+            }
+            let mut q = p.clone();
+            q[at] = bad;
+            match prob(&q) {
+                Err(e) if e.field == crate::status::Field::P => {}
+                other => return Err(format!("P[{i},{j}] = {bad:?}: {other:?}")),
+            }
+        }
+    }
+    Ok(())
+}
+both!(the_check_of_p_sees_every_entry, hessian_checks);
