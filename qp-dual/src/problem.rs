@@ -347,6 +347,13 @@ fn check_sides<T: Real>(
     lower: &[T],
     upper: &[T],
 ) -> Result<(), InputError> {
+    // One branch-free pass first (a pair is fine exactly when all three comparisons hold,
+    // each false for a NaN), then a search only if something is off: the search's five
+    // tests a pair were 2 % of a 12-variable solve's instructions.
+    let fine = |all: bool, (&lo, &hi): (&T, &T)| all & has_upper(lo) & has_lower(hi) & (lo <= hi);
+    if lower.iter().zip(upper).fold(true, fine) {
+        return Ok(());
+    }
     for (i, (&lo, &hi)) in lower.iter().zip(upper).enumerate() {
         let err = |field, kind| {
             Err(InputError {
