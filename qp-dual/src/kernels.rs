@@ -834,25 +834,86 @@ pub(crate) mod imp {
         }
     }
 
-    /// One block of row `i` of the Cholesky factor: `U[i][j0..j0+len] = P[i][..] -
-    /// sum_k L[i][k] U[k][..]`, accumulated in registers over all `k < i` with
-    /// `L[i][k] != 0` (a block-diagonal `P` skips the other blocks' rows).
+    /// What finishing rows `i` (and `i + 1`) of the Cholesky factor needs once their block
+    /// holding the diagonal is done: each row's reciprocal pivot, and `l = U[i][i+1]` (row
+    /// `i`'s contribution to row `i + 1`).
+    #[derive(Clone, Copy)]
+    struct Pivots<T> {
+        inv0: T,
+        l: T,
+        inv1: T,
+    }
+
+    /// `1 / sqrt(pivot)`, or `None` when the pivot is not above `tol` (NaN included) or `P`
+    /// has no nonzero diagonal. The square root and the reciprocal of the pivot are taken
+    /// side by side and multiplied (`sqrt(p) / p`), not one after the other: the pivots are
+    /// the factorization's serial chain, and this takes one division's latency off each.
+    #[inline(always)]
+    fn reciprocal_root<T: Scalar>(pivot: T, tol: T, max_diag: T) -> Option<T> {
+        if !(pivot > tol) || max_diag == T::ZERO {
+            return None;
+        }
+        Some(pivot.sqrt() * (T::ONE / pivot))
+    }
+
+    /// The block `j0..j0 + len` of row `r` to start from: `P`'s (`p`, when factoring out of
+    /// place) or the one already in `row` (in place).
+    #[inline(always)]
+    fn start_block<S: Copy, T: Lanes<S>, const NV: usize>(
+        s: S,
+        p: Option<&[T]>,
+        row: &[T],
+        (r, n): (usize, usize),
+        (j0, len): (usize, usize),
+        m: T::M,
+    ) -> [V<S, T>; NV] {
+        let from = match p {
+            Some(p) => &p[r * n..r * n + n],
+            None => row,
+        };
+        load_block::<S, T, NV, false>(s, &from[j0..j0 + len], m)
+    }
+
+    /// `acc *= f`, vector by vector.
+    #[inline(always)]
+    fn scale_block<S: Copy, T: Lanes<S>, const NV: usize>(s: S, acc: &mut [V<S, T>; NV], f: T) {
+        let f = T::vsplat(s, f);
+        for a in acc.iter_mut() {
+            *a = T::vmul(s, *a, f);
+        }
+    }
+
+    /// One block of row `i` of the Cholesky factor: `U[i][j0..j0+len] = (P[i][..] -
+    /// sum_k L[i][k] U[k][..]) / sqrt(pivot)`, accumulated in registers over all `k < i`
+    /// with `L[i][k] != 0` (a block-diagonal `P` skips the other blocks' rows) and scaled
+    /// there. The block holding the diagonal (`j0 == i`, the first) takes the pivot from its
+    /// register and leaves its reciprocal in `inv`; the later ones use it.
     #[inline(always)]
     fn cholesky_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
         s: S,
+        p: Option<&[T]>,
         u: &mut [T],
         n: usize,
-        i: usize,
-        j0: usize,
-        len: usize,
-    ) {
+        (i, j0, len): (usize, usize, usize),
+        (shift, tol, max_diag): (T, T, T),
+        inv: &mut T,
+    ) -> Result<(), (usize, T)> {
         let w = T::WIDTH;
         let m = T::vmask(s, len - (NV - 1) * w);
         let (above, rest) = u.split_at_mut(i * n);
         let row = &mut rest[..n];
-        let mut acc = load_block::<S, T, NV, false>(s, &row[j0..j0 + len], m);
+        let mut acc = start_block::<S, T, NV>(s, p, row, (i, n), (j0, len), m);
         sub_rows::<S, T, NV, false>(s, &mut acc, &row[..i], above, n, j0, len, m);
+        if j0 == i {
+            let pivot = T::vfirst(s, acc[0]) + shift;
+            *inv = reciprocal_root(pivot, tol, max_diag).ok_or((i, pivot))?;
+        }
+        scale_block::<S, T, NV>(s, &mut acc, *inv);
         store_block::<S, T, NV, false>(s, &mut row[j0..j0 + len], m, &acc);
+        if j0 == i {
+            row[i] = *inv;
+        }
+        Ok(())
     }
 
     /// Most vectors a row block may have for two rows' accumulators (and a loaded row) to
@@ -860,23 +921,27 @@ pub(crate) mod imp {
     const PAIR: usize = 6;
 
     /// Rows `i` and `i + 1` of the Cholesky factor accumulated together over `k < i` (the
-    /// segment of row `i`'s block, for both), stored unscaled; see [`cholesky`].
+    /// segment of row `i`'s block, for both), then finished in registers: row `i` scaled by
+    /// its pivot, its contribution taken off row `i + 1`, which is then scaled by its own.
+    /// The block holding the diagonal (the first) finds the pivots (from the registers: a
+    /// reload would wait on the stores just made) and leaves them in `piv`.
     #[inline(always)]
     fn cholesky_pair_block<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
         s: S,
+        p: Option<&[T]>,
         u: &mut [T],
         n: usize,
-        i: usize,
-        j0: usize,
-        len: usize,
-    ) {
+        (i, j0, len): (usize, usize, usize),
+        (shift, tol, max_diag): (T, T, T),
+        piv: &mut Pivots<T>,
+    ) -> Result<(), (usize, T)> {
         let w = T::WIDTH;
         let m = T::vmask(s, len - (NV - 1) * w);
         let (above, rest) = u.split_at_mut(i * n);
         let (row0, rest) = rest.split_at_mut(n);
         let row1 = &mut rest[..n];
-        let mut acc0 = load_block::<S, T, NV, false>(s, &row0[j0..j0 + len], m);
-        let mut acc1 = load_block::<S, T, NV, false>(s, &row1[j0..j0 + len], m);
+        let mut acc0 = start_block::<S, T, NV>(s, p, row0, (i, n), (j0, len), m);
+        let mut acc1 = start_block::<S, T, NV>(s, p, row1, (i + 1, n), (j0, len), m);
         sub_rows2::<S, T, NV, false>(
             s,
             &mut acc0,
@@ -889,37 +954,45 @@ pub(crate) mod imp {
             len,
             m,
         );
+        let lane = |v: V<S, T>, k: usize| T::vfirst(s, T::vbroadcast_lane(s, v, k));
+        if j0 == i {
+            let pivot = T::vfirst(s, acc0[0]) + shift;
+            piv.inv0 = reciprocal_root(pivot, tol, max_diag).ok_or((i, pivot))?;
+            piv.l = lane(acc0[0], 1) * piv.inv0;
+            let pivot = lane(acc1[0], 1) - piv.l * piv.l + shift;
+            piv.inv1 = reciprocal_root(pivot, tol, max_diag).ok_or((i + 1, pivot))?;
+        }
+        scale_block::<S, T, NV>(s, &mut acc0, piv.inv0);
+        let l = T::vsplat(s, piv.l);
+        for (a1, a0) in acc1.iter_mut().zip(acc0) {
+            *a1 = T::vneg_mul_add(s, l, a0, *a1);
+        }
+        scale_block::<S, T, NV>(s, &mut acc1, piv.inv1);
         store_block::<S, T, NV, false>(s, &mut row0[j0..j0 + len], m, &acc0);
         store_block::<S, T, NV, false>(s, &mut row1[j0..j0 + len], m, &acc1);
-    }
-
-    /// The pivot of row `i` (accumulated in `u[i][i]`), its reciprocal square root on the
-    /// diagonal, the row scaled by it and copied into column `i` of L.
-    #[inline(always)]
-    fn finish_cholesky_row<T: Scalar>(
-        u: &mut [T],
-        n: usize,
-        i: usize,
-        shift: T,
-        tol: T,
-        max_diag: T,
-    ) -> Result<(), (usize, T)> {
-        let pivot = u[i * n + i] + shift;
-        // `!(pivot > tol)` also catches NaN.
-        if !(pivot > tol) || max_diag == T::ZERO {
-            return Err((i, pivot));
-        }
-        let inv = T::ONE / pivot.sqrt();
-        let (head, below) = u.split_at_mut((i + 1) * n);
-        let row = &mut head[i * n + i..];
-        row[0] = inv;
-        // (`i` proved inside each row once: no check per entry.)
-        assert!(i < n);
-        for (v, lower) in row[1..].iter_mut().zip(below.chunks_exact_mut(n)) {
-            *v *= inv;
-            lower[i] = *v;
+        if j0 == i {
+            row0[i] = piv.inv0;
+            row1[i] = piv.l;
+            row1[i + 1] = piv.inv1;
         }
         Ok(())
+    }
+
+    /// Rows `i..i + R` of `U` (finished, `R` 1 or 2) copied into columns `i..i + R` of
+    /// `L`, below them (the rows below taken off the front one at a time: no index is
+    /// checked per entry, and no division by the stride).
+    #[inline(always)]
+    fn copy_into_l<T: Scalar, const R: usize>(u: &mut [T], n: usize, i: usize) {
+        let (head, mut below) = u.split_at_mut((i + R) * n);
+        let rows: [&[T]; R] = core::array::from_fn(|r| &head[(i + r) * n + i + R..(i + r) * n + n]);
+        assert!(i + R <= n);
+        for j in 0..n - i - R {
+            let (lower, tail) = core::mem::take(&mut below).split_at_mut(n);
+            below = tail;
+            for r in 0..R {
+                lower[i + r] = rows[r][j];
+            }
+        }
     }
 
     #[inline(always)]
@@ -1004,8 +1077,8 @@ pub(crate) mod imp {
             max_diag = max_diag.max(p[i * n + i].abs());
         }
         let tol = tolerance * max_diag;
-        u.copy_from_slice(p);
-        cholesky_in_place(s, u, n, shift, tol, max_diag)
+        // Each row block starts from `P`'s: no copy of `P` first.
+        factor(s, Some(p), u, n, (shift, tol, max_diag))
     }
 
     /// The Cholesky factorization of the `n x n` matrix in `u` (its upper triangle read),
@@ -1019,38 +1092,57 @@ pub(crate) mod imp {
         tol: T,
         max_diag: T,
     ) -> Result<(), (usize, T)> {
+        factor(s, None, u, n, (shift, tol, max_diag))
+    }
+
+    /// The Cholesky factorization into `u` of `P` (`p`, or `u`'s own upper triangle when
+    /// `None`), with the diagonal `shift`, pivot tolerance `tol` and largest diagonal entry
+    /// `max_diag`: see [`cholesky`].
+    #[inline(always)]
+    fn factor<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        p: Option<&[T]>,
+        u: &mut [T],
+        n: usize,
+        test: (T, T, T),
+    ) -> Result<(), (usize, T)> {
         // Row by row (left-looking, "up-looking"): row i of U is P's row i minus the
-        // contributions of the rows above it, accumulated in registers a block at a time,
-        // then scaled by its pivot; its transpose goes into column i of L. Rows go in pairs
-        // while the blocks are small enough for both rows' accumulators to stay in
+        // contributions of the rows above it, accumulated in registers a block at a time
+        // and scaled there by its pivot; its transpose goes into column i of L. Rows go in
+        // pairs while the blocks are small enough for both rows' accumulators to stay in
         // registers: the rows above are then loaded once for the two.
         let mut i = 0;
         while i < n {
             let (nv, _) = block::<S, T>(i, n);
             if i + 1 < n && nv <= PAIR {
+                let mut piv = Pivots {
+                    inv0: T::ZERO,
+                    l: T::ZERO,
+                    inv1: T::ZERO,
+                };
                 let mut j0 = i;
                 while j0 < n {
                     let (nv, len) = block::<S, T>(j0, n);
-                    by_width!(nv, cholesky_pair_block::<S, T>(s, u, n, i, j0, len));
+                    by_width!(
+                        nv,
+                        cholesky_pair_block::<S, T>(s, p, u, n, (i, j0, len), test, &mut piv)
+                    )?;
                     j0 += len;
                 }
-                finish_cholesky_row(u, n, i, shift, tol, max_diag)?;
-                // Row i+1 still lacks row i's contribution, and its entry in column i (its
-                // L[i+1][i], just written) was overwritten by the pair's store.
-                let l = u[(i + 1) * n + i];
-                let (head, below) = u.split_at_mut((i + 1) * n);
-                let row_i = &head[i * n + i + 1..i * n + n];
-                axpy(s, -l, row_i, &mut below[i + 1..n]);
-                finish_cholesky_row(u, n, i + 1, shift, tol, max_diag)?;
+                copy_into_l::<T, 2>(u, n, i);
                 i += 2;
             } else {
+                let mut inv = T::ZERO;
                 let mut j0 = i;
                 while j0 < n {
                     let (nv, len) = block::<S, T>(j0, n);
-                    by_width!(nv, cholesky_block::<S, T>(s, u, n, i, j0, len));
+                    by_width!(
+                        nv,
+                        cholesky_block::<S, T>(s, p, u, n, (i, j0, len), test, &mut inv)
+                    )?;
                     j0 += len;
                 }
-                finish_cholesky_row(u, n, i, shift, tol, max_diag)?;
+                copy_into_l::<T, 1>(u, n, i);
                 i += 1;
             }
         }

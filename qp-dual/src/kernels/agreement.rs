@@ -319,10 +319,25 @@ fn cholesky_and_solves<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(
     let mut bad = p.clone();
     let last = n - 1;
     bad[last * n + last] = T::from_f64(-1.0);
-    if k.cholesky(&bad, n, T::ZERO, &mut u, T::from_f64(1e-12))
-        .is_ok()
-    {
-        return Err("cholesky accepted a matrix with a negative diagonal".into());
+    match k.cholesky(&bad, n, T::ZERO, &mut u, T::from_f64(1e-12)) {
+        Err((i, v)) if i == last && v.to_f64() < 0.0 => {}
+        other => {
+            return Err(format!(
+                "cholesky of a matrix whose last pivot is negative gave {other:?}"
+            ))
+        }
+    }
+    // So is one whose first pivot of a pair (even index) or second (odd) is zero.
+    for at in [0, 1, n / 2].into_iter().filter(|&at| at < n) {
+        let mut bad = p.clone();
+        for j in 0..n {
+            bad[at * n + j] = T::ZERO;
+            bad[j * n + at] = T::ZERO;
+        }
+        match k.cholesky(&bad, n, T::ZERO, &mut u, T::from_f64(1e-12)) {
+            Err((i, _)) if i == at => {}
+            other => return Err(format!("cholesky with row {at} zero gave {other:?}")),
+        }
     }
     k.cholesky(&p, n, shift, &mut u, T::from_f64(1e-12))
         .unwrap();
