@@ -1778,7 +1778,11 @@ pub(crate) mod imp {
 
     /// `B = A'` for the row-major `m x n` matrix `a`, into the row-major `b` of stride
     /// `sb >= m` (its padding zeroed): four rows of `A` at a time, each row of `B` written
-    /// once per four (a column at a time took twice the instructions).
+    /// once per four (a column at a time took twice the instructions). The last one to three
+    /// rows go as four too: with the last repeated into the padding (zeroed afterwards), or
+    /// where there is no room for that, as the last four rows (overlapping the four before).
+    /// A loop over the last rows alone became a vector scatter where the compiler may use
+    /// AVX-512, an instruction of tens of cycles on AMD's Zen 4.
     #[inline(always)]
     fn transpose_into<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -1789,14 +1793,33 @@ pub(crate) mod imp {
         sb: usize,
     ) {
         let row = |c: usize| &a[c * n..c * n + n];
-        let mut c = 0;
-        while c + 4 <= m {
-            let (r0, r1, r2, r3) = (row(c), row(c + 1), row(c + 2), row(c + 3));
+        let mut four = |c: usize, rows: [usize; 4]| {
+            let [r0, r1, r2, r3] = rows.map(row);
             let columns = r0.iter().zip(r1).zip(r2.iter().zip(r3));
             for (brow, ((&v0, &v1), (&v2, &v3))) in b.chunks_exact_mut(sb).zip(columns) {
                 brow[c..c + 4].copy_from_slice(&[v0, v1, v2, v3]);
             }
+        };
+        let mut c = 0;
+        while c + 4 <= m {
+            four(c, [c, c + 1, c + 2, c + 3]);
             c += 4;
+        }
+        if c < m {
+            if c + 4 <= sb {
+                // The last row repeated into the padding, zeroed below.
+                four(c, [c, c + 1, c + 2, c + 3].map(|r| r.min(m - 1)));
+            } else if m >= 4 {
+                let c = m - 4;
+                four(c, [c, c + 1, c + 2, c + 3]);
+            } else {
+                // Fewer than four rows and no padding: a column at a time.
+                for c in c..m {
+                    for (brow, &v) in b.chunks_exact_mut(sb).zip(row(c)) {
+                        brow[c] = v;
+                    }
+                }
+            }
         }
         // The padding (fewer entries than a vector) by one masked store a row: `fill` was
         // a call to `memset` a row.
@@ -1804,11 +1827,6 @@ pub(crate) mod imp {
             assert!(sb - m <= T::WIDTH);
             for brow in b.chunks_exact_mut(sb) {
                 T::vstore_part(s, &mut brow[m..], T::vzero(s));
-            }
-        }
-        for c in c..m {
-            for (brow, &v) in b.chunks_exact_mut(sb).zip(row(c)) {
-                brow[c] = v;
             }
         }
     }
