@@ -1001,6 +1001,12 @@ pub(crate) mod imp {
         prob: &Problem<T>,
         check_hessian: bool,
     ) -> Result<(), InputError> {
+        // AVX-512's f64 vectors have eight lanes; the check of P has four-lane code only,
+        // which runs on the AVX2 within it (the scalar check took 5 % of an FO solve's time).
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = <T as Lanes<S>>::avx2_within(s) {
+            return prob.validate_with(check_hessian, |n, p| symmetric_fast(avx2, n, p));
+        }
         prob.validate_with(check_hessian, |n, p| symmetric_fast(s, n, p))
     }
 

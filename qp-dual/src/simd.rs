@@ -84,6 +84,15 @@ pub trait Lanes<S: Copy>: Copy + Sized {
         let _ = (s, v);
         unreachable!("vtranspose4 needs vectors of four lanes")
     }
+    /// The AVX2 token this instruction set's token implies (AVX-512's), for the kernels that
+    /// exist only for four lanes, such as the check of `P` (`vtranspose4`); `None` for the
+    /// others.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn avx2_within(s: S) -> Option<Avx2> {
+        let _ = s;
+        None
+    }
 }
 
 /// The portable instruction set: arrays of four lanes in plain arithmetic.
@@ -415,6 +424,12 @@ mod x86 {
     }
 
     impl Avx512 {
+        /// The AVX2 token: the CPU has AVX2 and FMA, since [`Avx512::detect`] made this
+        /// token only then.
+        pub fn avx2(self) -> Avx2 {
+            Avx2(())
+        }
+
         /// Whether the CPU is of an AVX-512 generation whose 512-bit instructions do not
         /// lower its clock much (it has the later VBMI2 extension).
         pub fn without_clock_penalty() -> bool {
@@ -429,19 +444,20 @@ mod x86 {
             }
         }
 
-        /// The token, if this CPU has AVX-512F.
+        /// The token, if this CPU has AVX-512F (and AVX2 with FMA, which every such CPU has,
+        /// asked too so that [`Avx512::avx2`] holds by construction).
         pub fn detect() -> Option<Self> {
             #[cfg(feature = "std")]
             {
                 extern crate std;
-                if std::is_x86_feature_detected!("avx512f") {
+                if std::is_x86_feature_detected!("avx512f") && Avx2::detect().is_some() {
                     return Some(Avx512(()));
                 }
                 None
             }
             #[cfg(not(feature = "std"))]
             {
-                if cfg!(target_feature = "avx512f") {
+                if cfg!(target_feature = "avx512f") && Avx2::detect().is_some() {
                     Some(Avx512(()))
                 } else {
                     None
@@ -838,6 +854,10 @@ mod x86 {
     impl Lanes<Avx512> for f64 {
         type V = __m512d;
         const WIDTH: usize = 8;
+        #[inline(always)]
+        fn avx2_within(s: Avx512) -> Option<Avx2> {
+            Some(s.avx2())
+        }
         type M = (__mmask8, usize);
         #[inline(always)]
         fn vload_block<const NV: usize, const FULL: bool>(
@@ -995,6 +1015,10 @@ mod x86 {
     impl Lanes<Avx512> for f32 {
         type V = __m512;
         const WIDTH: usize = 16;
+        #[inline(always)]
+        fn avx2_within(s: Avx512) -> Option<Avx2> {
+            Some(s.avx2())
+        }
         type M = (__mmask16, usize);
         #[inline(always)]
         fn vload_block<const NV: usize, const FULL: bool>(
