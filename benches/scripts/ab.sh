@@ -6,14 +6,12 @@
 # argument (FILE.json[:INDEX]).
 # usage: benches/scripts/ab.sh ROUNDS BIN_A BIN_B FILE.json[:INDEX] ...
 set -eu
+. "$(dirname "$0")/common.sh"
 rounds=$1; a=$2; b=$3; shift 3
 for arg in "$@"; do
   f=${arg%%:*}; k=0; [ "$arg" != "$f" ] && k=${arg##*:}
   one=$(mktemp --suffix=.json)
-  python3 -c "
-import json, sys
-d = json.load(open(sys.argv[1])); d = d[int(sys.argv[2])] if isinstance(d, list) else d
-d.pop('solution', None); json.dump(d, open(sys.argv[3], 'w'))" "$f" "$k" "$one"
+  one_problem "$arg" "$one"
   median() { "$1" solve "$one" --repeat 1500 | python3 -c "import json,sys; print(json.load(sys.stdin)['solve_ns']['median'])"; }
   ra=(); rb=()
   for _ in $(seq "$rounds"); do ra+=("$(median "$a")"); rb+=("$(median "$b")"); done

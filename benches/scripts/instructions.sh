@@ -3,14 +3,12 @@
 # of a qp-json file: the difference between --repeat 1100 and --repeat 100, over 1000.
 # usage: [QP_ARGS="--precision f32"] benches/scripts/instructions.sh QP_DUAL_BIN FILE.json[:INDEX] ...
 set -eu
+. "$(dirname "$0")/common.sh"
 bin=$1; shift
 for arg in "$@"; do
   f=${arg%%:*}; k=0; [ "$arg" != "$f" ] && k=${arg##*:}
   one=$(mktemp --suffix=.json)
-  python3 -c "
-import json, sys
-d = json.load(open(sys.argv[1])); d = d[int(sys.argv[2])] if isinstance(d, list) else d
-d.pop('solution', None); json.dump(d, open(sys.argv[3], 'w'))" "$f" "$k" "$one"
+  one_problem "$arg" "$one"
   count() {
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" solve "$one" --repeat "$1" ${QP_ARGS:-} 2>&1 >/dev/null \
       | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'

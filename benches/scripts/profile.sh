@@ -8,14 +8,11 @@
 # workspace's release profile has it).
 # usage: [REPEAT=300000] benches/scripts/profile.sh QP_DUAL_BIN FILE.json[:INDEX] [qp-dual solve options]
 set -eu
+. "$(dirname "$0")/common.sh"
 bin=$1; arg=$2; shift 2
-f=${arg%%:*}; k=0; [ "$arg" != "$f" ] && k=${arg##*:}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-python3 -c "
-import json, sys
-d = json.load(open(sys.argv[1])); d = d[int(sys.argv[2])] if isinstance(d, list) else d
-d.pop('solution', None); json.dump(d, open(sys.argv[3], 'w'))" "$f" "$k" "$work/one.json"
+one_problem "$arg" "$work/one.json"
 perf record -q -e cpu-clock -F 20000 -o "$work/perf.data" \
   "$bin" solve "$work/one.json" --repeat "${REPEAT:-300000}" "$@" >/dev/null 2>&1
 nm "$bin" > "$work/syms"
