@@ -429,7 +429,7 @@ pub(crate) mod imp {
         // Four rows at a time (each vector of `x` loaded once for them), then a pair.
         let mut quads = m[..rows * n].chunks_exact(4 * n);
         for (quad, o) in (&mut quads).zip(out.chunks_exact_mut(4)) {
-            let r: [&[T]; 4] = core::array::from_fn(|k| &quad[k * n..]);
+            let r = [quad, &quad[n..], &quad[2 * n..], &quad[3 * n..]];
             o.copy_from_slice(&dots::<S, T, 4>(s, r, x));
         }
         let mut i = rows / 4 * 4;
@@ -465,7 +465,7 @@ pub(crate) mod imp {
         // Four rows at a time, so that each vector of `x` is loaded once for them.
         let mut quads = m[..rows * n].chunks_exact(4 * n);
         for (i, quad) in (&mut quads).enumerate() {
-            let r: [&[T]; 4] = core::array::from_fn(|k| &quad[k * n..]);
+            let r = [quad, &quad[n..], &quad[2 * n..], &quad[3 * n..]];
             for (k, (a, b)) in dot_abs::<S, T, 4>(s, r, x).into_iter().enumerate() {
                 (out[4 * i + k], out_abs[4 * i + k]) = (a, b);
             }
@@ -485,7 +485,7 @@ pub(crate) mod imp {
         x: &[T],
     ) -> [(T, T); R] {
         let n = x.len();
-        let rows = rows.map(|r| &r[..n]);
+        let rows = cut(rows, n);
         let w = T::WIDTH;
         let mut sum = [T::vzero(s); R];
         let mut abs = [T::vzero(s); R];
@@ -507,7 +507,23 @@ pub(crate) mod imp {
                 add(k, T::vmul(s, T::vload_part(s, &r[j..]), xv));
             }
         }
-        core::array::from_fn(|k| (T::vsum(s, sum[k]), T::vsum(s, abs[k])))
+        let mut out = [(T::ZERO, T::ZERO); R];
+        for k in 0..R {
+            out[k] = (T::vsum(s, sum[k]), T::vsum(s, abs[k]));
+        }
+        out
+    }
+
+    /// Each of `rows` cut to its first `n` entries (so that the loops after it check no
+    /// bound per vector). A loop, not `array::map` or `array::from_fn`: those were calls
+    /// that did not inline, each a `vzeroupper` and the vector registers spilled around it.
+    #[inline(always)]
+    fn cut<T, const R: usize>(rows: [&[T]; R], n: usize) -> [&[T]; R] {
+        let mut out = rows;
+        for r in 0..R {
+            out[r] = &rows[r][..n];
+        }
+        out
     }
 
     #[inline(always)]
@@ -555,7 +571,11 @@ pub(crate) mod imp {
     ) {
         let n = out.len();
         let out_abs = &mut out_abs[..n];
-        let rows = rows.map(|(y, r)| (T::vsplat(s, y), &r[..n]));
+        let mut cut_rows = [(T::vzero(s), &[][..]); R];
+        for r in 0..R {
+            cut_rows[r] = (T::vsplat(s, rows[r].0), &rows[r].1[..n]);
+        }
+        let rows = cut_rows;
         let w = T::WIDTH;
         let mut j = 0;
         while j + w <= n {
@@ -814,12 +834,18 @@ pub(crate) mod imp {
         len: usize,
         mask: T::M,
     ) {
-        let first = |f: &[T]| f.iter().position(|&v| v != T::ZERO).unwrap_or(f.len());
-        let start = first(f0).min(first(f1));
+        // The first nonzero of either in one pass (two scans were a tenth of the
+        // instructions of FO's Cholesky).
+        let count = f0.len().min(f1.len());
+        let (f0, f1) = (&f0[..count], &f1[..count]);
+        let start = f0
+            .iter()
+            .zip(f1)
+            .position(|(&a, &b)| a != T::ZERO || b != T::ZERO)
+            .unwrap_or(count);
         // The block proved inside a row once, and the rows taken off the front one at a
         // time: the loop then indexes nothing (on MO the checks were a sixth of its
         // instructions), and no `chunks_exact` divides by the stride.
-        let count = f0.len().min(f1.len());
         assert!(j0 + len <= stride);
         let mut rest = &rows[start * stride..];
         for (&a, &b) in f0[start..count].iter().zip(&f1[start..count]) {
@@ -979,18 +1005,18 @@ pub(crate) mod imp {
     }
 
     /// Rows `i..i + R` of `U` (finished, `R` 1 or 2) copied into columns `i..i + R` of
-    /// `L`, below them (the rows below taken off the front one at a time: no index is
-    /// checked per entry, and no division by the stride).
+    /// `L`, below them: the rows below and the entries of the `R` rows zipped, so that no
+    /// index is checked per entry (the loop is four instructions a row and entry).
     #[inline(always)]
     fn copy_into_l<T: Scalar, const R: usize>(u: &mut [T], n: usize, i: usize) {
-        let (head, mut below) = u.split_at_mut((i + R) * n);
-        let rows: [&[T]; R] = core::array::from_fn(|r| &head[(i + r) * n + i + R..(i + r) * n + n]);
-        assert!(i + R <= n);
-        for j in 0..n - i - R {
-            let (lower, tail) = core::mem::take(&mut below).split_at_mut(n);
-            below = tail;
-            for r in 0..R {
-                lower[i + r] = rows[r][j];
+        assert!((1..=2).contains(&R) && i + R <= n);
+        let (head, below) = u.split_at_mut((i + R) * n);
+        let r0 = &head[i * n + i + R..(i + 1) * n];
+        let r1 = &head[(i + R - 1) * n + i + R..(i + R) * n];
+        for ((lower, &a), &b) in below.chunks_exact_mut(n).zip(r0).zip(r1) {
+            lower[i] = a;
+            if R == 2 {
+                lower[i + 1] = b;
             }
         }
     }
@@ -1163,8 +1189,7 @@ pub(crate) mod imp {
         x: &[T],
     ) -> [T; R] {
         let n = x.len();
-        // (Cut to `n` once: no bounds check per vector.)
-        let rows = rows.map(|r| &r[..n]);
+        let rows = cut(rows, n);
         let w = T::WIDTH;
         let mut acc = [T::vzero(s); R];
         let mut i = 0;

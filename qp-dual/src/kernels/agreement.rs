@@ -384,6 +384,74 @@ both!(
     cholesky_and_solves
 );
 
+/// A block-diagonal `P` of blocks of 5, 1, 2, 3, 5, ... rows (odd and even sizes, so pairs
+/// and single rows, and rows whose first nonzero is past a pair's start): the factor
+/// reconstructs `P` and keeps the zero blocks exactly zero; and of failing pivots in
+/// different blocks, the one named is the first in order.
+fn cholesky_of_blocks<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let mut starts = vec![0];
+    for size in [5, 1, 2, 3].into_iter().cycle() {
+        let at = *starts.last().unwrap();
+        if at >= n {
+            break;
+        }
+        starts.push((at + size).min(n));
+    }
+    let block_of = |i: usize| starts.iter().rposition(|&s| s <= i).unwrap();
+    let dense: Vec<T> = spd(n, rng);
+    let p: Vec<T> = (0..n * n)
+        .map(|e| {
+            let (i, j) = (e / n, e % n);
+            if block_of(i) == block_of(j) {
+                dense[e]
+            } else {
+                T::ZERO
+            }
+        })
+        .collect();
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .map_err(|(i, v)| format!("cholesky failed at pivot {i} ({v:?})"))?;
+    let uf = upper(&u, n);
+    let pmax = f64s(&p).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let t = tol::<T>(n, 8.0);
+    for i in 0..n {
+        for j in 0..n {
+            let got: f64 = (0..n).map(|l| uf[l * n + i] * uf[l * n + j]).sum();
+            close(
+                &format!("(U'U)[{i},{j}]"),
+                got,
+                p[i * n + j].to_f64(),
+                pmax,
+                t,
+            )?;
+            if block_of(i) != block_of(j) && u[i * n + j] != T::ZERO {
+                return Err(format!(
+                    "U/L[{i},{j}] outside the blocks is {:?}",
+                    u[i * n + j]
+                ));
+            }
+        }
+    }
+    // A negative pivot at the end of the first block, and at the start of every later one.
+    if starts.len() < 3 {
+        return Ok(());
+    }
+    let first = starts[1] - 1;
+    let mut bad = p.clone();
+    for &at in core::iter::once(&first).chain(&starts[1..starts.len() - 1]) {
+        bad[at * n + at] = T::from_f64(-1.0);
+    }
+    match k.cholesky(&bad, n, T::ZERO, &mut u, T::from_f64(1e-12)) {
+        Err((i, v)) if i == first && v.to_f64() < 0.0 => Ok(()),
+        other => Err(format!(
+            "negative pivots at {first} and {:?}: {other:?}",
+            &starts[1..starts.len() - 1]
+        )),
+    }
+}
+both!(cholesky_of_block_diagonal_matrices, cholesky_of_blocks);
+
 fn qr_and_reflectors<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
     let p: Vec<T> = spd(n, rng);
     let mut u = vec![T::ZERO; n * n];
