@@ -1006,7 +1006,7 @@ pub(crate) mod imp {
 
     /// Rows `i..i + R` of `U` (finished, `R` 1 or 2) copied into columns `i..i + R` of
     /// `L`, below them: the rows below and the entries of the `R` rows zipped, so that no
-    /// index is checked per entry (the loop is four instructions a row and entry).
+    /// index is checked per entry (three instructions an entry, from six).
     #[inline(always)]
     fn copy_into_l<T: Scalar, const R: usize>(u: &mut [T], n: usize, i: usize) {
         assert!((1..=2).contains(&R) && i + R <= n);
