@@ -161,6 +161,8 @@ pub(crate) struct Work<'w, T> {
     pub x_prev: &'w mut [T],
     /// Householder coefficients of the equality phase.
     pub tau: &'w mut [T],
+    /// The reciprocals of `R`'s diagonal, made before each use ([`diagonal_reciprocals`]).
+    pub r_reciprocals: &'w mut [T],
     /// Per equality row: active, or skipped as dependent.
     pub eq_flags: &'w mut [u8],
     /// Scratch per equality row (which rows became columns of `R`; `A x`).
@@ -744,7 +746,8 @@ impl<T: Real> Work<'_, T> {
         let tol = T::from_f64(settings.dependency_tolerance);
         let dependent = q >= n || !(self.d[q].abs() > tol * dnorm);
         self.dual_step[..q].copy_from_slice(&self.d[..q]);
-        self.k.back_substitute(self.r, n, q, self.dual_step);
+        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        self.k.back_substitute(self.r, n, q, inv, self.dual_step);
         dependent
     }
 
@@ -880,7 +883,8 @@ impl<T: Real> Work<'_, T> {
         for k in 0..q {
             self.dual_step[k] = rhs(prob, self.active[k]);
         }
-        self.k.forward_substitute(self.r, n, q, self.dual_step);
+        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        self.k.forward_substitute(self.r, n, q, inv, self.dual_step);
         // g = J' q, into d: U^-T, then Q', then J_r' on the reduced part (via tmp).
         self.d[..n].copy_from_slice(&prob.q[..n]);
         self.k.forward_solve(self.chol, n, self.d, 0);
@@ -900,7 +904,7 @@ impl<T: Real> Work<'_, T> {
         for k in 0..q {
             self.lambda[k] = self.dual_step[k] + self.d[k];
         }
-        self.k.back_substitute(self.r, n, q, self.lambda);
+        self.k.back_substitute(self.r, n, q, inv, self.lambda);
         // x = U^-1 Q (w_eq, J_r (w_ineq, -g_tail)).
         for k in q..n {
             self.d[k] = -self.d[k];
@@ -943,7 +947,8 @@ impl<T: Real> Work<'_, T> {
             let c = self.active[k];
             self.d[k] = rhs(prob, c) - self.normal_dot_x(prob, c);
         }
-        self.k.forward_substitute(self.r, n, q, self.d);
+        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        self.k.forward_substitute(self.r, n, q, inv, self.d);
         self.d[q..n].fill(T::ZERO);
         self.primal_from_coefficients();
         self.k.axpy(T::ONE, &self.tmp[..n], self.x);
@@ -1082,9 +1087,10 @@ impl<T: Real> Work<'_, T> {
         u_space_normal(&self.k, self.chol, prob, n, p, m_p);
         let m_norm = self.k.norm2(m_p);
         self.k.gemv(rows, n, q, m_p, self.d);
-        self.k.forward_substitute(self.r, n, q, self.d);
+        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        self.k.forward_substitute(self.r, n, q, inv, self.d);
         self.dual_step[..q].copy_from_slice(&self.d[..q]);
-        self.k.back_substitute(self.r, n, q, self.dual_step);
+        self.k.back_substitute(self.r, n, q, inv, self.dual_step);
         if q >= n {
             return true;
         }
@@ -1533,6 +1539,26 @@ fn u_space_normal<T: Real>(
     k.forward_solve(chol, n, m, start);
 }
 
+/// The reciprocals of the leading `q` diagonal entries of `R` (stride `n`) into `out`, for
+/// [`Kernels::forward_substitute`] and [`Kernels::back_substitute`]: a multiplication on
+/// their serial chains instead of a division, the divisions made here independent of each
+/// other. `None` (the substitutions divide) when one is not finite: a zero, or an entry
+/// near the underflow threshold, whose reciprocal overflows where a quotient need not.
+fn diagonal_reciprocals<'a, T: Real>(
+    r: &[T],
+    n: usize,
+    q: usize,
+    out: &'a mut [T],
+) -> Option<&'a [T]> {
+    // (Their sum is finite only if each is: one addition an entry, not a test.)
+    let mut sum = T::ZERO;
+    for (v, &diag) in out[..q].iter_mut().zip(r.iter().step_by(n + 1)) {
+        *v = T::ONE / diag;
+        sum += *v;
+    }
+    sum.is_finite().then_some(&out[..q])
+}
+
 /// The primal test of a row side: violated when it is off by more than
 /// `eps_abs + eps_rel (|side| + |row| |x|) + min(1e3 eps, eps_rel) |row| x_scale` (see [`Settings`]; the
 /// last term is the rounding of iterates computed from the objective's natural length
@@ -1680,4 +1706,28 @@ fn check_rows<T: Real>(prob: &Problem<T>, list: &[Constraint]) -> Result<(), Inp
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::diagonal_reciprocals;
+
+    #[test]
+    fn diagonal_reciprocals_fall_back_to_division_when_one_overflows() {
+        // R (stride 3), column-major: diagonal 2, -4 and 1e-310 (whose reciprocal overflows).
+        let r = [2.0, 0.0, 0.0, 7.0, -4.0, 0.0, 5.0, 3.0, 1e-310];
+        let mut out = [0.0; 3];
+        assert_eq!(
+            diagonal_reciprocals(&r, 3, 2, &mut out),
+            Some(&[0.5, -0.25][..])
+        );
+        assert_eq!(diagonal_reciprocals(&r, 3, 3, &mut out), None);
+        // A zero on the diagonal: the substitutions divide (and give what division gives).
+        let r = [2.0, 0.0, 0.0, 0.0];
+        assert_eq!(diagonal_reciprocals(&r, 2, 2, &mut [0.0; 2]), None);
+        assert_eq!(diagonal_reciprocals(&r, 2, 0, &mut [0.0; 2]), Some(&[][..]));
+        // f32's range is narrower: 1e-39 is subnormal there and its reciprocal infinite.
+        let r = [1e-39f32];
+        assert_eq!(diagonal_reciprocals(&r, 1, 1, &mut [0.0f32; 1]), None);
+    }
 }

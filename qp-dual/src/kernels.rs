@@ -201,10 +201,12 @@ kernels! {
         nr: usize,
         offset: usize,
     ) -> ();
-    /// `v[..q] <- R^-1 v[..q]` for the leading `q x q` block of `R` (stride `n`).
-    fn back_substitute<'a>(r: &'a [T], n: usize, q: usize, v: &'a mut [T]) -> ();
-    /// `v[..q] <- R^-T v[..q]` for the leading `q x q` block of `R` (stride `n`).
-    fn forward_substitute<'a>(r: &'a [T], n: usize, q: usize, v: &'a mut [T]) -> ();
+    /// `v[..q] <- R^-1 v[..q]` for the leading `q x q` block of `R` (stride `n`); with
+    /// `inv`, the reciprocals of its diagonal, multiplied by instead of dividing by it.
+    fn back_substitute<'a>(r: &'a [T], n: usize, q: usize, inv: Option<&'a [T]>, v: &'a mut [T]) -> ();
+    /// `v[..q] <- R^-T v[..q]` for the leading `q x q` block of `R` (stride `n`); `inv` as
+    /// for [`Kernels::back_substitute`].
+    fn forward_substitute<'a>(r: &'a [T], n: usize, q: usize, inv: Option<&'a [T]>, v: &'a mut [T]) -> ();
     /// After [`Kernels::equality_normal`] for `me` rows: `B = U^-T A'` in `scratch`, in its
     /// layout (`n` rows, padded or not), rewritten as its `me` columns, each contiguous
     /// (row `c` of `scratch` with stride `n` is column `c` of `B`).
@@ -1181,6 +1183,43 @@ pub(crate) mod imp {
         Ok(())
     }
 
+    /// How a triangular solve divides by the diagonal: `Stored`, the diagonal entries are
+    /// reciprocals (`U`'s); `Given`, their reciprocals are in that slice (`R`'s, made by the
+    /// caller); `Divide`, by a division. On a solve's serial chain a multiplication is a
+    /// third of a division's latency.
+    #[derive(Clone, Copy)]
+    enum Pivot<'a, T> {
+        Stored,
+        Given(&'a [T]),
+        Divide,
+    }
+
+    impl<'a, T: Scalar> Pivot<'a, T> {
+        #[inline(always)]
+        fn of(inv: Option<&'a [T]>) -> Self {
+            inv.map_or(Pivot::Divide, Pivot::Given)
+        }
+
+        /// The reciprocal of diagonal entry `k`, whose stored value is `diag`, if known.
+        #[inline(always)]
+        fn reciprocal(self, diag: T, k: usize) -> Option<T> {
+            match self {
+                Pivot::Stored => Some(diag),
+                Pivot::Given(inv) => Some(inv[k]),
+                Pivot::Divide => None,
+            }
+        }
+
+        /// `t` over diagonal entry `k`, whose stored value is `diag`.
+        #[inline(always)]
+        fn over(self, t: T, diag: T, k: usize) -> T {
+            match self.reciprocal(diag, k) {
+                Some(inv) => t * inv,
+                None => t / diag,
+            }
+        }
+    }
+
     /// `[rows[r] . x for r]`, `R` independent sums sharing the loads of `x`.
     #[inline(always)]
     fn dots<S: Copy, T: Scalar + Lanes<S>, const R: usize>(
@@ -1315,8 +1354,8 @@ pub(crate) mod imp {
     }
 
     /// `v[..n] <- T^-1 v[..n]` for an upper-triangular `T` given by columns: column `j`
-    /// is `cols[j * stride..][..=j]` (the diagonal last, a reciprocal when `reciprocal`;
-    /// `cols` continues for at least `n` entries after each column's start), with `v` held
+    /// is `cols[j * stride..][..=j]` (the diagonal last: a reciprocal with `Pivot::Stored`,
+    /// else see [`Pivot`]; `cols` continues for at least `n` entries after each column's start), with `v` held
     /// in `NV` vectors: the column sweep of [`forward_in_registers`] from the last column
     /// back.
     #[inline(always)]
@@ -1326,12 +1365,12 @@ pub(crate) mod imp {
         stride: usize,
         n: usize,
         v: &mut [T],
-        reciprocal: bool,
+        pivot: Pivot<T>,
     ) {
         let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
         let v = &mut v[..n];
         let mut x = T::vload_block::<NV, false>(s, v, mask);
-        each_block!(backward_block::<S, T, NV>(s, &mut x, cols, stride, n, v, reciprocal, mask); 9 8 7 6 5 4 3 2 1 0);
+        each_block!(backward_block::<S, T, NV>(s, &mut x, cols, stride, n, v, pivot, mask); 9 8 7 6 5 4 3 2 1 0);
     }
 
     /// The columns `j` of block `B` (lanes of `x[B]`, last first) of
@@ -1344,7 +1383,7 @@ pub(crate) mod imp {
         stride: usize,
         n: usize,
         v: &mut [T],
-        reciprocal: bool,
+        pivot: Pivot<T>,
         mask: T::M,
     ) {
         let w = T::WIDTH;
@@ -1352,12 +1391,15 @@ pub(crate) mod imp {
         for j in (lo..n.min(lo + w)).rev() {
             let col = &cols[j * stride..j * stride + n];
             let lane = T::vbroadcast_lane(s, x[B], j - lo);
-            let (f, xj) = if reciprocal {
-                let f = T::vmul(s, lane, T::vsplat(s, col[j]));
-                (f, T::vfirst(s, f))
-            } else {
-                let xj = T::vfirst(s, lane) / col[j];
-                (T::vsplat(s, xj), xj)
+            let (f, xj) = match pivot.reciprocal(col[j], j) {
+                Some(inv) => {
+                    let f = T::vmul(s, lane, T::vsplat(s, inv));
+                    (f, T::vfirst(s, f))
+                }
+                None => {
+                    let xj = T::vfirst(s, lane) / col[j];
+                    (T::vsplat(s, xj), xj)
+                }
             };
             v[j] = xj;
             if xj == T::ZERO {
@@ -1401,7 +1443,10 @@ pub(crate) mod imp {
     #[inline(always)]
     pub fn backward_solve<S: Copy, T: Scalar + Lanes<S>>(s: S, u: &[T], n: usize, v: &mut [T]) {
         // Column j of U is row j of L = U' (the lower triangle), the diagonal last.
-        in_registers!(n, backward_in_registers::<S, T>(s, u, n, n, v, true));
+        in_registers!(
+            n,
+            backward_in_registers::<S, T>(s, u, n, n, v, Pivot::Stored)
+        );
         // By blocks of four rows from the bottom: their dots with the solved tail in one
         // pass, then the 4 x 4 triangle.
         let v = &mut v[..n];
@@ -2483,8 +2528,10 @@ pub(crate) mod imp {
         r: &[T],
         n: usize,
         q: usize,
+        inv: Option<&[T]>,
         v: &mut [T],
     ) {
+        let pivot = Pivot::of(inv);
         // Four unknowns a step: their columns of R (contiguous) against the solved head in
         // one pass (four independent sums, each vector of the head loaded once), then the
         // 4 x 4 triangle among them. One dot a row made a serial chain of a dot, its
@@ -2493,7 +2540,9 @@ pub(crate) mod imp {
         let mut k0 = 0;
         while k0 + 4 <= q {
             let (head, rest) = v.split_at_mut(k0);
-            let cols: [&[T]; 4] = core::array::from_fn(|j| &r[(k0 + j) * n..(k0 + j) * n + k0]);
+            // (Written out: an array::from_fn here is a call that does not inline.)
+            let col = |j: usize| &r[(k0 + j) * n..(k0 + j) * n + k0];
+            let cols = [col(0), col(1), col(2), col(3)];
             let sums = dots::<S, T, 4>(s, cols, head);
             for j in 0..4 {
                 let col = &r[(k0 + j) * n + k0..(k0 + j) * n + k0 + j + 1];
@@ -2501,13 +2550,13 @@ pub(crate) mod imp {
                 for i in 0..j {
                     t -= col[i] * rest[i];
                 }
-                rest[j] = t / col[j];
+                rest[j] = pivot.over(t, col[j], k0 + j);
             }
             k0 += 4;
         }
         for k in k0..q {
             let t = v[k] - dot(s, &r[k * n..k * n + k], &v[..k]);
-            v[k] = t / r[k * n + k];
+            v[k] = pivot.over(t, r[k * n + k], k);
         }
     }
 
@@ -2547,11 +2596,13 @@ pub(crate) mod imp {
         r: &[T],
         n: usize,
         q: usize,
+        inv: Option<&[T]>,
         v: &mut [T],
     ) {
-        in_registers!(q, backward_in_registers::<S, T>(s, r, n, q, v, false));
+        let pivot = Pivot::of(inv);
+        in_registers!(q, backward_in_registers::<S, T>(s, r, n, q, v, pivot));
         for k in (0..q).rev() {
-            let vk = v[k] / r[k * n + k];
+            let vk = pivot.over(v[k], r[k * n + k], k);
             v[k] = vk;
             if vk != T::ZERO {
                 axpy(s, -vk, &r[k * n..k * n + k], &mut v[..k]);

@@ -735,26 +735,30 @@ fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String>
             return Err(format!("R not upper triangular below column {new_c}"));
         }
     }
-    // back_substitute solves R v = b on the leading block.
+    // back_substitute solves R v = b on the leading block, dividing by the diagonal or
+    // multiplying by the reciprocals it is given.
     let qb = q - 1;
     let b: Vec<T> = rng.vec(n);
-    let mut v = b.clone();
-    k.back_substitute(&r, n, qb, &mut v);
-    for i in 0..qb {
-        let got: f64 = (i..qb).map(|c| r[c * n + i].to_f64() * v[c].to_f64()).sum();
-        let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
-        close("R (R^-1 b)", got, b[i].to_f64(), vmax * 4.0 * n as f64, t)?;
-    }
-    // forward_substitute solves R' v = b on the leading block.
-    let mut v = b.clone();
-    k.forward_substitute(&r, n, qb, &mut v);
-    for c in 0..qb {
-        let got: f64 = (0..=c).map(|i| r[c * n + i].to_f64() * v[i].to_f64()).sum();
-        let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
-        close("R' (R^-T b)", got, b[c].to_f64(), vmax * 4.0 * n as f64, t)?;
-    }
-    if v[qb..] != b[qb..] {
-        return Err("forward_substitute wrote past its block".into());
+    let reciprocals: Vec<T> = (0..qb).map(|c| T::ONE / r[c * n + c]).collect();
+    for inv in [None, Some(&reciprocals[..])] {
+        let mut v = b.clone();
+        k.back_substitute(&r, n, qb, inv, &mut v);
+        for i in 0..qb {
+            let got: f64 = (i..qb).map(|c| r[c * n + i].to_f64() * v[c].to_f64()).sum();
+            let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
+            close("R (R^-1 b)", got, b[i].to_f64(), vmax * 4.0 * n as f64, t)?;
+        }
+        // forward_substitute solves R' v = b on the leading block.
+        let mut v = b.clone();
+        k.forward_substitute(&r, n, qb, inv, &mut v);
+        for c in 0..qb {
+            let got: f64 = (0..=c).map(|i| r[c * n + i].to_f64() * v[i].to_f64()).sum();
+            let vmax = v[..qb].iter().fold(1.0f64, |m, x| m.max(x.to_f64().abs()));
+            close("R' (R^-T b)", got, b[c].to_f64(), vmax * 4.0 * n as f64, t)?;
+        }
+        if v[qb..] != b[qb..] {
+            return Err("forward_substitute wrote past its block".into());
+        }
     }
     Ok(())
 }
