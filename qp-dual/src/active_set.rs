@@ -1552,8 +1552,9 @@ fn diagonal_reciprocals<'a, T: Real>(
 ) -> Option<&'a [T]> {
     // (Their sum is finite only if each is: one addition an entry, not a test.)
     let mut sum = T::ZERO;
-    for (v, &diag) in out[..q].iter_mut().zip(r.iter().step_by(n + 1)) {
-        *v = T::ONE / diag;
+    // (Entry k of the diagonal starts chunk k of n + 1 entries: cheaper than step_by.)
+    for (v, from_diag) in out[..q].iter_mut().zip(r.chunks(n + 1)) {
+        *v = T::ONE / from_diag[0];
         sum += *v;
     }
     sum.is_finite().then_some(&out[..q])
