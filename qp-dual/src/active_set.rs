@@ -1550,7 +1550,8 @@ fn diagonal_reciprocals<'a, T: Real>(
     q: usize,
     out: &'a mut [T],
 ) -> Option<&'a [T]> {
-    // (Their sum is finite only if each is: one addition an entry, not a test.)
+    // (Their sum is finite only if each is: one addition an entry, not a test. A sum that
+    // overflows on its own only makes the substitutions divide.)
     let mut sum = T::ZERO;
     // (Entry k of the diagonal starts chunk k of n + 1 entries: cheaper than step_by.)
     for (v, from_diag) in out[..q].iter_mut().zip(r.chunks(n + 1)) {

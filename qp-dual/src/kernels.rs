@@ -1354,10 +1354,9 @@ pub(crate) mod imp {
     }
 
     /// `v[..n] <- T^-1 v[..n]` for an upper-triangular `T` given by columns: column `j`
-    /// is `cols[j * stride..][..=j]` (the diagonal last: a reciprocal with `Pivot::Stored`,
-    /// else see [`Pivot`]; `cols` continues for at least `n` entries after each column's start), with `v` held
-    /// in `NV` vectors: the column sweep of [`forward_in_registers`] from the last column
-    /// back.
+    /// is `cols[j * stride..][..=j]` (the diagonal last, used as [`Pivot`] says; `cols`
+    /// continues for at least `n` entries after each column's start), with `v` held in `NV`
+    /// vectors: the column sweep of [`forward_in_registers`] from the last column back.
     #[inline(always)]
     fn backward_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
         s: S,
