@@ -36,7 +36,6 @@ for line in open(f'{work}/samples'):
     sym, off = p[1].rsplit('+0x', 1)
     if sym in start:
         print(hex(start[sym] + int(off, 16)), 1)
-print(f'({outside} samples elsewhere: libc, kernel, vdso)')
+print(f'({outside} samples elsewhere: libc, kernel, vdso)', file=sys.stderr)
 EOF
-tail -1 "$work/costs"; sed -i '$d' "$work/costs"
 python3 "$(dirname "$0")/attribute.py" "$bin" "$work/costs" "samples in $(basename "$bin")"
