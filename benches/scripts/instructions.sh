@@ -4,6 +4,7 @@
 # With --by-phase, also where they go: each instruction address resolved through its inlined
 # frames and the counts grouped by solver phase or kernel, as profile.sh groups perf samples
 # (callgrind runs the AVX2 path; profile.sh shows the instruction set the host really runs).
+# With --by-phase, KEEP=FILE keeps the last problem's per-address counts ("ADDRESS COUNT" lines).
 # usage: [QP_ARGS="--precision f32"] benches/scripts/instructions.sh [--by-phase] QP_DUAL_BIN FILE.json[:INDEX] ...
 set -eu
 . "$(dirname "$0")/common.sh"
