@@ -6,12 +6,13 @@
 # phase or kernel (the outermost frame of the solver that names one), and by innermost
 # function. Needs perf, binutils and python3; a release build with debug info (the
 # workspace's release profile has it).
-# usage: [REPEAT=300000] benches/scripts/profile.sh QP_DUAL_BIN FILE.json[:INDEX] [qp-dual solve options]
+# KEEP=FILE keeps the per-address sample counts ("ADDRESS COUNT" lines) for your own slicing.
+# usage: [REPEAT=300000] [KEEP=FILE] benches/scripts/profile.sh QP_DUAL_BIN FILE.json[:INDEX] [qp-dual solve options]
 set -eu
 . "$(dirname "$0")/common.sh"
 bin=$1; arg=$2; shift 2
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap '[ -n "${KEEP:-}" ] && cp "$work/costs" "$KEEP"; rm -rf "$work"' EXIT
 one_problem "$arg" "$work/one.json"
 perf record -q -e cpu-clock -F 20000 -o "$work/perf.data" \
   "$bin" solve "$work/one.json" --repeat "${REPEAT:-300000}" "$@" >/dev/null 2>&1

@@ -676,16 +676,18 @@ impl<T: Real> Work<'_, T> {
         let mut worst = T::ZERO;
         let mi = prob.mi();
         self.k.gemv(prob.c, n, mi, self.x, self.ineq_value);
-        // Zipped, so that no index is checked per row. A side is tested only when it is
-        // crossed at all (the tolerance is never negative: `Settings::validate`), which
-        // settles most rows with two subtractions and two comparisons.
-        let rows = (self.ineq_flags[..mi].iter().zip(&self.ineq_value[..mi]))
-            .zip(prob.l[..mi].iter().zip(&prob.u[..mi]))
-            .zip(&self.ineq_norm[..mi]);
-        for (i, (((&flags, &cx), (&lo, &hi)), &norm)) in rows.enumerate() {
-            if flags & (LOWER | UPPER) != 0 {
+        // Slices of one length, so that no index is checked per row. Most rows hold on both
+        // sides, which two subtractions and two comparisons settle (a side is tested only
+        // when it is crossed at all: the tolerance is never negative, `Settings::validate`).
+        let (flags, value) = (&self.ineq_flags[..mi], &self.ineq_value[..mi]);
+        let (lower, upper, norms) = (&prob.l[..mi], &prob.u[..mi], &self.ineq_norm[..mi]);
+        for i in 0..mi {
+            let (lo, cx, hi) = (lower[i], value[i], upper[i]);
+            let crossed = lo - cx > T::ZERO || cx - hi > T::ZERO;
+            if !crossed || flags[i] & (LOWER | UPPER) != 0 {
                 continue;
             }
+            let norm = norms[i];
             if lo - cx > T::ZERO && has_lower(lo) && test.violated(lo - cx, lo, norm) {
                 let v = scaled(lo - cx, norm);
                 if v > worst {
@@ -701,12 +703,14 @@ impl<T: Real> Work<'_, T> {
             }
         }
         if self.state.finite_bounds {
+            let (flags, x) = (&self.bound_flags[..n], &self.x[..n]);
+            let (lower, upper) = (&prob.lb[..n], &prob.ub[..n]);
             for j in 0..n {
-                if self.bound_flags[j] & (LOWER | UPPER) != 0 {
+                let (lo, xj, hi) = (lower[j], x[j], upper[j]);
+                let crossed = lo - xj > T::ZERO || xj - hi > T::ZERO;
+                if !crossed || flags[j] & (LOWER | UPPER) != 0 {
                     continue;
                 }
-                let xj = self.x[j];
-                let (lo, hi) = (prob.lb[j], prob.ub[j]);
                 if lo - xj > T::ZERO && has_lower(lo) && test.violated(lo - xj, lo, T::ONE) {
                     if lo - xj > worst {
                         worst = lo - xj;
@@ -801,13 +805,13 @@ impl<T: Real> Work<'_, T> {
     /// `lambda -= t dual_step` on the active rows (inequalities kept >= 0),
     /// `lambda_p += t`.
     fn move_multipliers(&mut self, t: T, lambda_p: &mut T) {
-        for k in 0..self.state.n_active {
-            let v = self.lambda[k] - t * self.dual_step[k];
-            self.lambda[k] = if k < self.state.n_eq {
-                v
-            } else {
-                v.max(T::ZERO)
-            };
+        let (q, n_eq) = (self.state.n_active, self.state.n_eq);
+        let (lambda, step) = (&mut self.lambda[..q], &self.dual_step[..q]);
+        for (l, &s) in lambda[..n_eq].iter_mut().zip(&step[..n_eq]) {
+            *l -= t * s;
+        }
+        for (l, &s) in lambda[n_eq..].iter_mut().zip(&step[n_eq..]) {
+            *l = (*l - t * s).max(T::ZERO);
         }
         *lambda_p += t;
     }

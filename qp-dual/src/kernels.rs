@@ -349,6 +349,22 @@ pub(crate) mod imp {
         big * acc.sqrt()
     }
 
+    /// Calls `$f::<S, T, NV, ..>(args)` with `NV = $len.div_ceil(WIDTH)` as a constant and
+    /// returns its result from the enclosing function, when `NV` is 1 to
+    /// [`REGISTER_VECTORS`]; otherwise does nothing (the caller's general loop follows).
+    macro_rules! in_registers {
+        (@ $len:expr, $f:ident::<$S:ident, $T:ident> $args:tt; $($nv:literal)*) => {
+            match $len.div_ceil(<$T as Lanes<$S>>::WIDTH) {
+                $($nv => return $f::<$S, $T, $nv> $args,)*
+                _ => {}
+            }
+        };
+        // 1 to REGISTER_VECTORS.
+        ($len:expr, $f:ident::<$S:ident, $T:ident> $args:tt) => {
+            in_registers!(@ $len, $f::<$S, $T> $args; 1 2 3 4 5 6 7 8 9 10)
+        };
+    }
+
     #[inline(always)]
     pub fn row_norms<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -358,20 +374,35 @@ pub(crate) mod imp {
         out: &mut [T],
     ) {
         // Four rows' sums of squares at a time; a row whose sum is not a normal number (near
-        // the ends of the exponent range) is recomputed with scaling.
-        let row = |i: usize| &m[i * n..i * n + n];
-        let mut i = 0;
-        while i + 4 <= rows {
-            let sums = squares4(s, [row(i), row(i + 1), row(i + 2), row(i + 3)]);
+        // the ends of the exponent range) is recomputed with scaling. The rows are split
+        // off in chunks, not indexed (the index arithmetic and its checks were half of the
+        // instructions on FO's 12-entry rows).
+        let out = &mut out[..rows];
+        if n == 0 {
+            out.fill(T::ZERO);
+            return;
+        }
+        let mut quads = m[..rows * n].chunks_exact(4 * n);
+        let mut outs = out.chunks_exact_mut(4);
+        for (quad, o) in (&mut quads).zip(&mut outs) {
+            let rows = four_rows(quad, n);
+            let sums = squares4(s, rows);
             for k in 0..4 {
-                out[i + k] = root_or_norm(s, sums[k], row(i + k));
+                o[k] = root_or_norm(s, sums[k], rows[k]);
             }
-            i += 4;
         }
-        while i < rows {
-            out[i] = norm2(s, row(i));
-            i += 1;
+        for (row, o) in quads.remainder().chunks_exact(n).zip(outs.into_remainder()) {
+            *o = norm2(s, row);
         }
+    }
+
+    /// The four rows of `n` entries of a chunk of `4 n`, split off rather than indexed.
+    #[inline(always)]
+    fn four_rows<T>(quad: &[T], n: usize) -> [&[T]; 4] {
+        let (pair0, pair1) = quad.split_at(2 * n);
+        let (r0, r1) = pair0.split_at(n);
+        let (r2, r3) = pair1.split_at(n);
+        [r0, r1, r2, r3]
     }
 
     /// The sums of squares of four rows, sharing one loop.
@@ -428,6 +459,7 @@ pub(crate) mod imp {
             out.fill(T::ZERO);
             return;
         }
+        in_registers!(n, gemv_in_registers::<S, T>(s, m, n, rows, x, out));
         // Four rows at a time (each vector of `x` loaded once for them), then a pair.
         let mut quads = m[..rows * n].chunks_exact(4 * n);
         for (quad, o) in (&mut quads).zip(out.chunks_exact_mut(4)) {
@@ -447,6 +479,66 @@ pub(crate) mod imp {
         }
     }
 
+    /// [`gemv`] with `x` held in `NV` vectors (the last one masked): the loop over a row's
+    /// vectors unrolled, four rows at a time. The sums are the loop's, term for term (one
+    /// accumulator a row, in order); a last row alone goes through `dot` as there.
+    #[inline(always)]
+    fn gemv_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        x: &[T],
+        out: &mut [T],
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let xv = T::vload_block::<NV, false>(s, x, mask);
+        let mut quads = m[..rows * n].chunks_exact(4 * n);
+        let mut outs = out.chunks_exact_mut(4);
+        for (quad, o) in (&mut quads).zip(&mut outs) {
+            let [r0, r1, r2, r3] = four_rows(quad, n);
+            let mut acc = [T::vzero(s); 4];
+            for (t, &xt) in xv.iter().enumerate() {
+                acc[0] = T::vmul_add(s, vector_of_block::<S, T, NV>(s, r0, t, mask), xt, acc[0]);
+                acc[1] = T::vmul_add(s, vector_of_block::<S, T, NV>(s, r1, t, mask), xt, acc[1]);
+                acc[2] = T::vmul_add(s, vector_of_block::<S, T, NV>(s, r2, t, mask), xt, acc[2]);
+                acc[3] = T::vmul_add(s, vector_of_block::<S, T, NV>(s, r3, t, mask), xt, acc[3]);
+            }
+            for k in 0..4 {
+                o[k] = T::vsum(s, acc[k]);
+            }
+        }
+        let rest = quads.remainder();
+        let o = outs.into_remainder();
+        match o.len() {
+            0 => {}
+            1 => o[0] = dot(s, &rest[..n], x),
+            _ => {
+                o[0] = row_dot::<S, T, NV>(s, &rest[..n], &xv, mask);
+                o[1] = row_dot::<S, T, NV>(s, &rest[n..2 * n], &xv, mask);
+                if o.len() == 3 {
+                    o[2] = dot(s, &rest[2 * n..3 * n], x);
+                }
+            }
+        }
+    }
+
+    /// One row's dot with `x` held in `NV` vectors, for [`gemv_in_registers`]. (A function,
+    /// not a closure: closures do not inherit the caller's target features.)
+    #[inline(always)]
+    fn row_dot<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        row: &[T],
+        xv: &[V<S, T>; NV],
+        mask: T::M,
+    ) -> T {
+        let mut acc = T::vzero(s);
+        for (t, &xt) in xv.iter().enumerate() {
+            acc = T::vmul_add(s, vector_of_block::<S, T, NV>(s, row, t, mask), xt, acc);
+        }
+        T::vsum(s, acc)
+    }
+
     #[inline(always)]
     pub fn gemv_abs<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -463,6 +555,14 @@ pub(crate) mod imp {
             out.fill(T::ZERO);
             out_abs.fill(T::ZERO);
             return;
+        }
+        // `x` in registers while it and the eight sums leave room for a loaded vector (of
+        // AVX2's 16).
+        match n.div_ceil(T::WIDTH) {
+            1 => return gemv_abs_in_registers::<S, T, 1>(s, m, n, rows, x, out, out_abs),
+            2 => return gemv_abs_in_registers::<S, T, 2>(s, m, n, rows, x, out, out_abs),
+            3 => return gemv_abs_in_registers::<S, T, 3>(s, m, n, rows, x, out, out_abs),
+            _ => {}
         }
         // Four rows at a time, so that each vector of `x` is loaded once for them.
         let mut quads = m[..rows * n].chunks_exact(4 * n);
@@ -524,6 +624,63 @@ pub(crate) mod imp {
         let mut out = rows;
         for r in 0..R {
             out[r] = &rows[r][..n];
+        }
+        out
+    }
+
+    /// [`gemv_abs`] with `x` held in `NV` vectors (the last one masked), four rows at a
+    /// time: the terms and their sums as [`dot_abs`] makes them, with the loop over a row's
+    /// vectors unrolled.
+    #[inline(always)]
+    fn gemv_abs_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        x: &[T],
+        out: &mut [T],
+        out_abs: &mut [T],
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let xv = T::vload_block::<NV, false>(s, x, mask);
+        let mut quads = m[..rows * n].chunks_exact(4 * n);
+        let (mut outs, mut outs_abs) = (out.chunks_exact_mut(4), out_abs.chunks_exact_mut(4));
+        for ((quad, o), oa) in (&mut quads).zip(&mut outs).zip(&mut outs_abs) {
+            let [r0, r1, r2, r3] = four_rows(quad, n);
+            let sums = dot_abs_in_registers::<S, T, NV, 4>(s, [r0, r1, r2, r3], &xv, mask);
+            for k in 0..4 {
+                (o[k], oa[k]) = sums[k];
+            }
+        }
+        let rest = quads.remainder();
+        let (o, oa) = (outs.into_remainder(), outs_abs.into_remainder());
+        for ((row, o), oa) in rest.chunks_exact(n).zip(o).zip(oa) {
+            let [sums] = dot_abs_in_registers::<S, T, NV, 1>(s, [row], &xv, mask);
+            (*o, *oa) = sums;
+        }
+    }
+
+    /// The dots of `R` rows with `x` held in `NV` vectors, and the sums of their terms'
+    /// absolute values, for [`gemv_abs_in_registers`].
+    #[inline(always)]
+    fn dot_abs_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const R: usize>(
+        s: S,
+        rows: [&[T]; R],
+        xv: &[V<S, T>; NV],
+        mask: T::M,
+    ) -> [(T, T); R] {
+        let mut sum = [T::vzero(s); R];
+        let mut abs = [T::vzero(s); R];
+        for (t, &xt) in xv.iter().enumerate() {
+            for k in 0..R {
+                let term = T::vmul(s, vector_of_block::<S, T, NV>(s, rows[k], t, mask), xt);
+                sum[k] = T::vadd(s, sum[k], term);
+                abs[k] = T::vadd(s, abs[k], T::vabs(s, term));
+            }
+        }
+        let mut out = [(T::ZERO, T::ZERO); R];
+        for k in 0..R {
+            out[k] = (T::vsum(s, sum[k]), T::vsum(s, abs[k]));
         }
         out
     }
@@ -601,22 +758,6 @@ pub(crate) mod imp {
             T::vstore_part(s, &mut out[j..], o);
             T::vstore_part(s, &mut out_abs[j..], a);
         }
-    }
-
-    /// Calls `$f::<S, T, NV, ..>(args)` with `NV = $len.div_ceil(WIDTH)` as a constant and
-    /// returns its result from the enclosing function, when `NV` is 1 to
-    /// [`REGISTER_VECTORS`]; otherwise does nothing (the caller's general loop follows).
-    macro_rules! in_registers {
-        (@ $len:expr, $f:ident::<$S:ident, $T:ident> $args:tt; $($nv:literal)*) => {
-            match $len.div_ceil(<$T as Lanes<$S>>::WIDTH) {
-                $($nv => return $f::<$S, $T, $nv> $args,)*
-                _ => {}
-            }
-        };
-        // 1 to REGISTER_VECTORS.
-        ($len:expr, $f:ident::<$S:ident, $T:ident> $args:tt) => {
-            in_registers!(@ $len, $f::<$S, $T> $args; 1 2 3 4 5 6 7 8 9 10)
-        };
     }
 
     #[inline(always)]
@@ -2559,6 +2700,10 @@ pub(crate) mod imp {
         }
     }
 
+    /// The most entries of a `B` that [`b_to_columns`] copies out onto the stack (1 KB in
+    /// `f64`).
+    const SMALL_B: usize = 128;
+
     #[inline(always)]
     pub fn b_to_columns<S: Copy, T: Scalar + Lanes<S>>(
         _s: S,
@@ -2569,6 +2714,20 @@ pub(crate) mod imp {
         let sb = padded_b::<S, T>(n, me).unwrap_or(me);
         let m = &mut scratch[..n * n];
         assert!(me <= n);
+        // A small B is copied out whole and its columns gathered back as rows: the moves in
+        // place below were a memmove call a row and a swap an entry (3.7 % of the
+        // instructions of dense 12/6/10, whose 12 x 6 B this takes).
+        if n * sb <= SMALL_B {
+            let mut copy = [T::ZERO; SMALL_B];
+            let copy = &mut copy[..n * sb];
+            copy.copy_from_slice(&m[..n * sb]);
+            for (c, row) in m[..me * n].chunks_exact_mut(n).enumerate() {
+                for (v, from) in row.iter_mut().zip(copy.chunks_exact(sb)) {
+                    *v = from[c];
+                }
+            }
+            return;
+        }
         // Rows to stride n, the last first (a row's new place is never below its old one,
         // nor inside a row not yet moved).
         if sb != n {
