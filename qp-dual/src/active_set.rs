@@ -70,6 +70,9 @@ pub(crate) struct State<T> {
     pub x_scale: T,
     /// Whether any bound of the current problem is finite.
     pub finite_bounds: bool,
+    /// Whether `ineq_norm` holds the norms of this solve's rows of `C` (made on first use:
+    /// [`Work::need_ineq_norms`]).
+    pub ineq_norms: bool,
     /// Whether `j` holds `J_r` (false until an inequality first needs it: identity then).
     pub j_formed: bool,
     /// Whether the last solve took `x` and the equalities' multipliers from their normal
@@ -96,6 +99,7 @@ impl<T: Real> Default for State<T> {
             shift: T::ZERO,
             x_scale: T::ZERO,
             finite_bounds: false,
+            ineq_norms: false,
             j_formed: false,
             by_normal_equations: false,
             range_space: false,
@@ -176,7 +180,7 @@ pub(crate) struct Work<'w, T> {
     pub ineq_flags: &'w mut [u8],
     /// `C x` at the current iterate (refreshed where it is read).
     pub ineq_value: &'w mut [T],
-    /// 2-norms of the rows of `C`.
+    /// 2-norms of the rows of `C`, made when first needed ([`Work::need_ineq_norms`]).
     pub ineq_norm: &'w mut [T],
     /// Output multipliers of the inequality rows (qp-json sign).
     pub y_ineq: &'w mut [T],
@@ -516,6 +520,7 @@ impl<T: Real> Work<'_, T> {
         }
         let tol = T::from_f64(settings.eps_rel);
         let inv = T::ONE / dmax;
+        self.need_ineq_norms(prob);
         let unit = &mut self.tmp[..n];
         for i in 0..n {
             unit[i] = d[i] * inv;
@@ -577,7 +582,7 @@ impl<T: Real> Work<'_, T> {
         self.y_ineq[..prob.mi()].fill(T::ZERO);
         self.y_bounds[..n].fill(T::ZERO);
         self.k.row_norms(prob.a, n, prob.me(), self.eq_norm);
-        self.k.row_norms(prob.c, n, prob.mi(), self.ineq_norm);
+        self.state.ineq_norms = false;
         self.state.x_scale = natural_length(&self.k, prob, self.state.shift);
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
@@ -679,6 +684,9 @@ impl<T: Real> Work<'_, T> {
         // Slices of one length, so that no index is checked per row. Most rows hold on both
         // sides, which two subtractions and two comparisons settle (a side is tested only
         // when it is crossed at all: the tolerance is never negative, `Settings::validate`).
+        if !self.state.ineq_norms && self.crossed_row(prob, false) {
+            self.need_ineq_norms(prob);
+        }
         let (flags, value) = (&self.ineq_flags[..mi], &self.ineq_value[..mi]);
         let (lower, upper, norms) = (&prob.l[..mi], &prob.u[..mi], &self.ineq_norm[..mi]);
         for i in 0..mi {
@@ -1399,6 +1407,15 @@ impl<T: Real> Work<'_, T> {
         let test = self.primal_test(settings);
         self.k.gemv(prob.a, n, prob.me(), self.x, self.eq_value);
         self.k.gemv(prob.c, n, prob.mi(), self.x, self.ineq_value);
+        // (The active rows after the equalities are inequalities or bounds.)
+        let q = self.state.n_active;
+        let active = &self.active[self.state.n_eq.min(q)..q];
+        let rows_active = active
+            .iter()
+            .any(|c| matches!(c, Constraint::IneqLower(_) | Constraint::IneqUpper(_)));
+        if !self.state.ineq_norms && (rows_active || self.crossed_row(prob, true)) {
+            self.need_ineq_norms(prob);
+        }
         let mut worst = T::ZERO;
         for k in 0..self.state.n_active {
             let c = self.active[k];
@@ -1411,20 +1428,25 @@ impl<T: Real> Work<'_, T> {
                 Constraint::BoundUpper(j) => (-self.x[j], T::ONE),
             };
             let side = rhs(prob, c);
-            worst = worst.max(test.ratio((value - side).abs(), side, norm));
+            worst = larger(worst, test.ratio((value - side).abs(), side, norm));
         }
         for i in 0..prob.me() {
             let v = (self.eq_value[i] - prob.b[i]).abs();
-            worst = worst.max(test.ratio(v, prob.b[i], self.eq_norm[i]));
+            worst = larger(worst, test.ratio(v, prob.b[i], self.eq_norm[i]));
         }
         for i in 0..prob.mi() {
             let cx = self.ineq_value[i];
             let (lo, hi) = (prob.l[i], prob.u[i]);
+            // A side that holds has ratio 0 and needs no norm (a NaN crosses).
+            if lo - cx <= T::ZERO && cx - hi <= T::ZERO {
+                continue;
+            }
+            let norm = self.ineq_norm[i];
             if has_lower(lo) {
-                worst = worst.max(test.ratio(lo - cx, lo, self.ineq_norm[i]));
+                worst = larger(worst, test.ratio(lo - cx, lo, norm));
             }
             if has_upper(hi) {
-                worst = worst.max(test.ratio(cx - hi, hi, self.ineq_norm[i]));
+                worst = larger(worst, test.ratio(cx - hi, hi, norm));
             }
         }
         if self.state.finite_bounds {
@@ -1432,10 +1454,10 @@ impl<T: Real> Work<'_, T> {
                 let xj = self.x[j];
                 let (lo, hi) = (prob.lb[j], prob.ub[j]);
                 if has_lower(lo) {
-                    worst = worst.max(test.ratio(lo - xj, lo, T::ONE));
+                    worst = larger(worst, test.ratio(lo - xj, lo, T::ONE));
                 }
                 if has_upper(hi) {
-                    worst = worst.max(test.ratio(xj - hi, hi, T::ONE));
+                    worst = larger(worst, test.ratio(xj - hi, hi, T::ONE));
                 }
             }
         }
@@ -1463,11 +1485,38 @@ impl<T: Real> Work<'_, T> {
         }
     }
 
+    /// Makes the norms of the rows of `C` (`ineq_norm`) unless this solve has made them:
+    /// only a row that is active or crosses a side needs its norm (for its tolerance), and
+    /// most solves of the balance QPs have none (on FO the norms of its eight rows were
+    /// 450 of its 13.8k instructions).
+    fn need_ineq_norms(&mut self, prob: &Problem<T>) {
+        if !self.state.ineq_norms {
+            self.k.row_norms(prob.c, self.n, prob.mi(), self.ineq_norm);
+            self.state.ineq_norms = true;
+        }
+    }
+
+    /// Whether a row of `C` crosses a side at `ineq_value` (a NaN counts), among the rows
+    /// not active unless `active_too`.
+    fn crossed_row(&self, prob: &Problem<T>, active_too: bool) -> bool {
+        let mi = prob.mi();
+        let (flags, value) = (&self.ineq_flags[..mi], &self.ineq_value[..mi]);
+        let (lower, upper) = (&prob.l[..mi], &prob.u[..mi]);
+        (0..mi).any(|i| {
+            let (lo, cx, hi) = (lower[i], value[i], upper[i]);
+            !(lo - cx <= T::ZERO && cx - hi <= T::ZERO)
+                && (active_too || flags[i] & (LOWER | UPPER) == 0)
+        })
+    }
+
     /// Whether the side `c` fails its primal test at `x`, as in [`Work::most_violated`].
-    fn is_violated(&self, prob: &Problem<T>, settings: &Settings<T>, c: Constraint) -> bool {
+    fn is_violated(&mut self, prob: &Problem<T>, settings: &Settings<T>, c: Constraint) -> bool {
         let norm = match c {
             Constraint::Equality(i) => self.eq_norm[i],
-            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => self.ineq_norm[i],
+            Constraint::IneqLower(i) | Constraint::IneqUpper(i) => {
+                self.need_ineq_norms(prob);
+                self.ineq_norm[i]
+            }
             Constraint::BoundLower(_) | Constraint::BoundUpper(_) => T::ONE,
         };
         let side = rhs(prob, c);
@@ -1622,7 +1671,19 @@ impl<T: Real> PrimalTest<T> {
 /// `max_i |P_ii|`: the scale of `P` for pivot and proximal tolerances.
 fn max_diagonal<T: Real>(prob: &Problem<T>) -> T {
     let n = prob.n;
-    (0..n).fold(T::ZERO, |m, i| m.max(prob.p[i * n + i].abs()))
+    // (`P` is finite here: validated.)
+    (0..n).fold(T::ZERO, |m, i| larger(m, prob.p[i * n + i].abs()))
+}
+
+/// The larger of `a` and `b`, for values known not to be NaN: one instruction, where
+/// [`Real::max`]'s handling of NaN takes four.
+#[inline(always)]
+fn larger<T: Real>(a: T, b: T) -> T {
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 
 /// The objective's natural length `|q|_inf / (max |P_ii| + shift)`: how far the

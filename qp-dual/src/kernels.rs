@@ -405,6 +405,15 @@ pub(crate) mod imp {
         [r0, r1, r2, r3]
     }
 
+    /// [`four_rows`] of a mutable chunk.
+    #[inline(always)]
+    fn four_rows_mut<T>(quad: &mut [T], n: usize) -> [&mut [T]; 4] {
+        let (pair0, pair1) = quad.split_at_mut(2 * n);
+        let (r0, r1) = pair0.split_at_mut(n);
+        let (r2, r3) = pair1.split_at_mut(n);
+        [r0, r1, r2, r3]
+    }
+
     /// The sums of squares of four rows, sharing one loop.
     #[inline(always)]
     fn squares4<S: Copy, T: Scalar + Lanes<S>>(s: S, rows: [&[T]; 4]) -> [T; 4] {
@@ -1925,7 +1934,7 @@ pub(crate) mod imp {
     }
 
     #[inline(always)]
-    pub fn equality_qr<S: Copy, T: Scalar + Lanes<S>>(
+    pub fn equality_qr<S: Copy, T: Real + Lanes<S>>(
         s: S,
         u: &[T],
         n: usize,
@@ -1948,7 +1957,7 @@ pub(crate) mod imp {
             let m = (me - next).min(n - q);
             // Rows of B padded to whole vectors where the scratch has room: no masked loads
             // or stores then.
-            let padded = m.next_multiple_of(T::WIDTH);
+            let padded = m.next_multiple_of(<T as Lanes<S>>::WIDTH);
             let rows = &a[next * n..(next + m) * n];
             q = if padded_fits(n, padded) {
                 // The padded tails (one per column of B) after B in the scratch.
@@ -1992,42 +2001,67 @@ pub(crate) mod imp {
         q
     }
 
+    /// The longest row of zeros [`transpose_into`] pads with in its transposes (on the
+    /// stack; longer rows are padded by a masked store a row).
+    const ZERO_ROW: usize = 64;
+
     /// `B = A'` for the row-major `m x n` matrix `a`, into the row-major `b` of stride
-    /// `sb >= m` (its padding zeroed): four rows of `A` at a time, each row of `B` written
-    /// once per four (a column at a time took twice the instructions). The last one to three
-    /// rows go as four too: with the last repeated into the padding (zeroed afterwards), or
-    /// where there is no room for that, as the last four rows (overlapping the four before).
-    /// A loop over the last rows alone became a vector scatter where the compiler may use
-    /// AVX-512, an instruction of tens of cycles on AMD's Zen 4.
+    /// `sb >= m` (its padding zeroed, except that `rhs`, when given and `m < sb`, goes into
+    /// column `m`): four rows of `A` at a time ([`transpose_four`]). Where `B` is padded to
+    /// whole vectors, the padding goes into the same transposes as rows of zeros (and
+    /// `rhs`); a masked store a row of padding took 12 of them on FO (slow stores on AMD).
+    /// Otherwise the last one to three rows go as four too: with the last repeated into the
+    /// padding (zeroed afterwards), or where there is no room for that, as the last four
+    /// rows (overlapping the four before). A loop over the last rows alone became a vector
+    /// scatter where the compiler may use AVX-512, an instruction of tens of cycles on AMD's
+    /// Zen 4.
     #[inline(always)]
-    fn transpose_into<S: Copy, T: Scalar + Lanes<S>>(
+    fn transpose_into<S: Copy, T: Real + Lanes<S>>(
         s: S,
         a: &[T],
         n: usize,
         m: usize,
         b: &mut [T],
         sb: usize,
+        rhs: Option<&[T]>,
     ) {
+        let b = &mut b[..n * sb];
         let row = |c: usize| &a[c * n..c * n + n];
-        let mut four = |c: usize, rows: [usize; 4]| {
-            let [r0, r1, r2, r3] = rows.map(row);
-            let columns = r0.iter().zip(r1).zip(r2.iter().zip(r3));
-            for (brow, ((&v0, &v1), (&v2, &v3))) in b.chunks_exact_mut(sb).zip(columns) {
-                brow[c..c + 4].copy_from_slice(&[v0, v1, v2, v3]);
-            }
-        };
         let mut c = 0;
         while c + 4 <= m {
-            four(c, [c, c + 1, c + 2, c + 3]);
+            transpose_four(s, [row(c), row(c + 1), row(c + 2), row(c + 3)], b, sb, c);
             c += 4;
+        }
+        if m < sb && sb.is_multiple_of(4) && n <= ZERO_ROW {
+            let zeros = [T::ZERO; ZERO_ROW];
+            let (zero, rhs) = (&zeros[..n], rhs.map(|r| &r[..n]));
+            let column = |k: usize| match k {
+                k if k < m => row(k),
+                k if k == m => rhs.unwrap_or(zero),
+                _ => zero,
+            };
+            while c < sb {
+                let rows = [column(c), column(c + 1), column(c + 2), column(c + 3)];
+                transpose_four(s, rows, b, sb, c);
+                c += 4;
+            }
+            return;
         }
         if c < m {
             if c + 4 <= sb {
                 // The last row repeated into the padding, zeroed below.
-                four(c, [c, c + 1, c + 2, c + 3].map(|r| r.min(m - 1)));
+                let last = m - 1;
+                let rows = [c, (c + 1).min(last), (c + 2).min(last), (c + 3).min(last)];
+                transpose_four(
+                    s,
+                    [row(rows[0]), row(rows[1]), row(rows[2]), row(rows[3])],
+                    b,
+                    sb,
+                    c,
+                );
             } else if m >= 4 {
                 let c = m - 4;
-                four(c, [c, c + 1, c + 2, c + 3]);
+                transpose_four(s, [row(c), row(c + 1), row(c + 2), row(c + 3)], b, sb, c);
             } else {
                 // Fewer than four rows and no padding: a column at a time.
                 for c in c..m {
@@ -2040,10 +2074,73 @@ pub(crate) mod imp {
         // The padding (fewer entries than a vector) by one masked store a row: `fill` was
         // a call to `memset` a row.
         if m < sb {
-            assert!(sb - m <= T::WIDTH);
+            assert!(sb - m <= <T as Lanes<S>>::WIDTH);
             for brow in b.chunks_exact_mut(sb) {
                 T::vstore_part(s, &mut brow[m..], T::vzero(s));
             }
+            if let Some(rhs) = rhs {
+                for (brow, &v) in b.chunks_exact_mut(sb).zip(&rhs[..n]) {
+                    brow[m] = v;
+                }
+            }
+        }
+    }
+
+    /// The four rows `rows` of `n` entries into columns `c..c + 4` of the rows of `b`
+    /// (stride `sb`, `c + 4 <= sb`): by 4 x 4 transposes in registers where vectors have
+    /// four lanes (AVX-512's run on the AVX2 within it), the last `n % 4` columns (all of
+    /// them for eight lanes) an entry at a time. The entry at a time for all of them, in a
+    /// closure that did not inline, took 450 of FO's 13.8k instructions.
+    #[inline(always)]
+    fn transpose_four<S: Copy, T: Real + Lanes<S>>(
+        s: S,
+        rows: [&[T]; 4],
+        b: &mut [T],
+        sb: usize,
+        c: usize,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = <T as Lanes<S>>::avx2_within(s) {
+            return four_columns(avx2, rows, b, sb, c);
+        }
+        four_columns(s, rows, b, sb, c)
+    }
+
+    /// [`transpose_four`]'s copy of four rows of `n` entries on the instruction set `s`.
+    #[inline(always)]
+    fn four_columns<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        rows: [&[T]; 4],
+        b: &mut [T],
+        sb: usize,
+        c: usize,
+    ) {
+        let n = rows[0].len();
+        let rows = cut(rows, n);
+        let whole = if T::WIDTH == 4 { n / 4 * 4 } else { 0 };
+        let (mut blocks, rest) = b.split_at_mut(whole * sb);
+        for j0 in (0..whole).step_by(4) {
+            let (block, later) = core::mem::take(&mut blocks).split_at_mut(4 * sb);
+            blocks = later;
+            let v = [
+                T::vload(s, &rows[0][j0..]),
+                T::vload(s, &rows[1][j0..]),
+                T::vload(s, &rows[2][j0..]),
+                T::vload(s, &rows[3][j0..]),
+            ];
+            // Lane r of t[k] is entry j0 + k of row r: the four entries of row j0 + k of B.
+            let t = T::vtranspose4(s, v);
+            let [b0, b1, b2, b3] = four_rows_mut(block, sb);
+            T::vstore(s, &mut b0[c..c + 4], t[0]);
+            T::vstore(s, &mut b1[c..c + 4], t[1]);
+            T::vstore(s, &mut b2[c..c + 4], t[2]);
+            T::vstore(s, &mut b3[c..c + 4], t[3]);
+        }
+        let [r0, r1, r2, r3] = rows;
+        let columns = r0[whole..].iter().zip(&r1[whole..]);
+        let columns = columns.zip(r2[whole..].iter().zip(&r3[whole..]));
+        for (brow, ((&v0, &v1), (&v2, &v3))) in rest.chunks_exact_mut(sb).zip(columns) {
+            brow[c..c + 4].copy_from_slice(&[v0, v1, v2, v3]);
         }
     }
 
@@ -2063,9 +2160,10 @@ pub(crate) mod imp {
         padded_fits(n, padded).then_some(padded)
     }
 
-    /// `B = U^-T A'` for the `m` rows `a`, into the row-major `b` (`n` rows, stride `sb`).
+    /// `B = U^-T A'` for the `m` rows `a`, into the row-major `b` (`n` rows, stride `sb`);
+    /// with `rhs` and `m < sb`, also `U^-T rhs` into column `m` (the padding's first).
     #[inline(always)]
-    fn form_b<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
+    fn form_b<S: Copy, T: Real + Lanes<S>, const FULL: bool>(
         s: S,
         u: &[T],
         n: usize,
@@ -2073,10 +2171,11 @@ pub(crate) mod imp {
         m: usize,
         sb: usize,
         b: &mut [T],
+        rhs: Option<&[T]>,
     ) {
-        transpose_into(s, a, n, m, b, sb);
+        transpose_into(s, a, n, m, b, sb, rhs);
         // Rows in pairs (the rows above loaded once for two) while the row fits in registers.
-        let nv_row = sb.div_ceil(T::WIDTH);
+        let nv_row = sb.div_ceil(<T as Lanes<S>>::WIDTH);
         let mut i = 0;
         while i < n {
             if i + 1 < n && nv_row <= PAIR.min(qr_block(FULL)) {
@@ -2100,7 +2199,7 @@ pub(crate) mod imp {
     /// stride `sb >= m` (the batch's right-hand sides side by side), so that the triangular
     /// solve and the reflectors work on rows of B in registers, with no sums across lanes.
     #[inline(always)]
-    fn equality_batch<S: Copy, T: Scalar + Lanes<S>, const FULL: bool>(
+    fn equality_batch<S: Copy, T: Real + Lanes<S>, const FULL: bool>(
         s: S,
         u: &[T],
         n: usize,
@@ -2117,7 +2216,7 @@ pub(crate) mod imp {
         mut q: usize,
     ) -> usize {
         let b = &mut scratch[..n * sb];
-        form_b::<S, T, FULL>(s, u, n, a, m, sb, b);
+        form_b::<S, T, FULL>(s, u, n, a, m, sb, b, None);
         // The columns' lengths, for the dependency test; `tails` holds the sums of squares
         // of the rows from `q` on, until this batch's first reflector changes them.
         let tails = &mut tails[..sb];
@@ -2193,8 +2292,113 @@ pub(crate) mod imp {
     /// `false` as an identifier, for [`by_width!`]'s constant arguments.
     const UNPADDED: bool = false;
 
+    /// Whether [`gram_cholesky_in_registers`] takes `me` equalities on vectors of `w` lanes:
+    /// `S`'s rows must fit in registers (at most 12 vectors of AVX2's 16).
     #[inline(always)]
-    pub fn equality_normal<S: Copy, T: Scalar + Lanes<S>>(
+    fn gram_in_registers(me: usize, w: usize) -> bool {
+        me <= 4 || (me <= 6 && w == 4) || (me <= 8 && w >= 8)
+    }
+
+    /// Calls `$f::<S, T, ME, NV>(args)` for the `me` and width `w` that
+    /// [`gram_in_registers`] accepts, `NV` the vectors a row of `me` entries takes.
+    macro_rules! by_gram_rows {
+        ($me:expr, $w:expr, $f:ident::<$S:ident, $T:ident>($($arg:expr),* $(,)?)) => {
+            match ($me, $w >= 8) {
+                (1, _) => $f::<$S, $T, 1, 1>($($arg),*),
+                (2, _) => $f::<$S, $T, 2, 1>($($arg),*),
+                (3, _) => $f::<$S, $T, 3, 1>($($arg),*),
+                (4, _) => $f::<$S, $T, 4, 1>($($arg),*),
+                (5, false) => $f::<$S, $T, 5, 2>($($arg),*),
+                (6, false) => $f::<$S, $T, 6, 2>($($arg),*),
+                (5, true) => $f::<$S, $T, 5, 1>($($arg),*),
+                (6, true) => $f::<$S, $T, 6, 1>($($arg),*),
+                (7, true) => $f::<$S, $T, 7, 1>($($arg),*),
+                (8, true) => $f::<$S, $T, 8, 1>($($arg),*),
+                _ => unreachable!("gram_in_registers declines"),
+            }
+        };
+    }
+
+    /// `S = B'B` for the `n` rows of `b` (stride `sb`, `ME` columns) and its Cholesky
+    /// factor, all in registers: each row of `S` (both triangles) accumulated over the rows
+    /// of `B` (an outer product a row), then factored right-looking (row `k` scaled by its
+    /// pivot's reciprocal root, its multiples taken off the rows below). Leaves what
+    /// [`cholesky_in_place`] leaves in `gram` (stride `ME`: `U` above, `L = U'` below, the
+    /// diagonal as reciprocals) and `S`'s diagonal in `diag`; false when a pivot is not
+    /// positive (NaN included), as that one fails. On FO's six equalities `gram_upper` and
+    /// the general factorization took 1.47k of its 13.8k instructions.
+    #[inline(always)]
+    fn gram_cholesky_in_registers<
+        S: Copy,
+        T: Scalar + Lanes<S>,
+        const ME: usize,
+        const NV: usize,
+    >(
+        s: S,
+        b: &[T],
+        n: usize,
+        sb: usize,
+        gram: &mut [T],
+        diag: &mut [T],
+    ) -> bool {
+        let w = T::WIDTH;
+        let mask = T::vmask(s, ME - (NV - 1) * w);
+        let mut rows = [[T::vzero(s); NV]; ME];
+        let mut rest = &b[..n * sb];
+        for _ in 0..n {
+            let (row, tail) = rest.split_at(sb);
+            rest = tail;
+            let row = &row[..ME];
+            let x = load_block::<S, T, NV, false>(s, row, mask);
+            for (acc, &f) in rows.iter_mut().zip(row) {
+                add_block::<S, T, NV>(s, acc, f, &x);
+            }
+        }
+        let gram = &mut gram[..ME * ME];
+        let diag = &mut diag[..ME];
+        for k in 0..ME {
+            diag[k] = T::vfirst(s, lane::<S, T, NV>(s, &rows[k], k));
+        }
+        let mut inv = [T::ZERO; ME];
+        for k in 0..ME {
+            let pivot = T::vfirst(s, lane::<S, T, NV>(s, &rows[k], k));
+            let Some(r) = reciprocal_root(pivot, T::ZERO, T::ONE) else {
+                return false;
+            };
+            inv[k] = r;
+            scale_block::<S, T, NV>(s, &mut rows[k], r);
+            let (done, below) = rows.split_at_mut(k + 1);
+            let pivot_row = &done[k];
+            for (i, row) in below.iter_mut().enumerate() {
+                let f = lane::<S, T, NV>(s, pivot_row, k + 1 + i);
+                for (a, p) in row.iter_mut().zip(pivot_row) {
+                    *a = T::vneg_mul_add(s, f, *p, *a);
+                }
+            }
+        }
+        // Rows of U whole (the entries left of the diagonal are overwritten next), then
+        // L = U' and the diagonal.
+        for (k, row) in gram.chunks_exact_mut(ME).enumerate() {
+            store_block::<S, T, NV, false>(s, row, mask, &rows[k]);
+        }
+        for k in 0..ME {
+            gram[k * ME + k] = inv[k];
+            for i in k + 1..ME {
+                gram[i * ME + k] = T::vfirst(s, lane::<S, T, NV>(s, &rows[k], i));
+            }
+        }
+        true
+    }
+
+    /// Every lane set to entry `j` of the `NV` vectors `v`. (A function: a closure would
+    /// not inherit the kernel's target features.)
+    #[inline(always)]
+    fn lane<S: Copy, T: Lanes<S>, const NV: usize>(s: S, v: &[V<S, T>; NV], j: usize) -> V<S, T> {
+        T::vbroadcast_lane(s, v[j / T::WIDTH], j % T::WIDTH)
+    }
+
+    #[inline(always)]
+    pub fn equality_normal<S: Copy, T: Real + Lanes<S>>(
         s: S,
         u: &[T],
         n: usize,
@@ -2218,17 +2422,48 @@ pub(crate) mod imp {
         let a = &a[..me * n];
         let sb = match padded_b::<S, T>(n, me) {
             Some(padded) => {
-                form_b::<S, T, true>(s, u, n, a, me, padded, &mut scratch[..n * padded]);
+                // With room in the padding, `g = U^-T q` comes with B, as its column `me`.
+                let q = Some(&q[..n]);
+                form_b::<S, T, true>(s, u, n, a, me, padded, &mut scratch[..n * padded], q);
                 padded
             }
             None => {
-                form_b::<S, T, false>(s, u, n, a, me, me, &mut scratch[..n * me]);
+                form_b::<S, T, false>(s, u, n, a, me, me, &mut scratch[..n * me], None);
                 me
             }
         };
+        let g_formed = me < sb;
+        if g_formed {
+            // Out of the padding into x, which is zero again for B's later users.
+            for (xi, row) in x[..n]
+                .iter_mut()
+                .zip(scratch[..n * sb].chunks_exact_mut(sb))
+            {
+                *xi = row[me];
+                row[me] = T::ZERO;
+            }
+        }
         let bm = &scratch[..n * sb];
-        gram_upper(s, bm, n, sb, me, &mut gram[..me * me]);
-        normal_solve(s, u, n, b, q, tolerance, bm, sb, gram, lambda, x, tmp, diag)
+        let w = <T as Lanes<S>>::WIDTH;
+        let factored = if gram_in_registers(me, w) {
+            by_gram_rows!(
+                me,
+                w,
+                gram_cholesky_in_registers::<S, T>(s, bm, n, sb, gram, diag)
+            )
+        } else {
+            let gram = &mut gram[..me * me];
+            gram_upper(s, bm, n, sb, me, gram);
+            for c in 0..me {
+                diag[c] = gram[c * me + c];
+            }
+            // Only non-positive (or NaN) pivots fail here; the relative test follows.
+            cholesky_in_place(s, gram, me, T::ZERO, T::ZERO, T::ONE).is_ok()
+        };
+        factored
+            && normal_solve(
+                s, u, n, b, q, tolerance, bm, sb, gram, lambda, x, tmp, diag, g_formed,
+            )
     }
 
     /// The upper triangle of `S = B'B` (`me x me`, stride `me`) for the row-major `b`
@@ -2363,8 +2598,9 @@ pub(crate) mod imp {
         store_block::<S, T, NV, FULL>(s, &mut out[j0..j0 + len], mask, &sums);
     }
 
-    /// The normal equations' Cholesky, pivot test and solves on the `B` and `S = B'B` made
-    /// by [`equality_normal`] (one copy, for either layout of `B`).
+    /// The normal equations' pivot test and solves on the `B` and the Cholesky factor of
+    /// `S = B'B` made by [`equality_normal`] (one copy, for either layout of `B`; `diag`
+    /// holds `S`'s diagonal); `g_formed`: `x` holds `g = U^-T q` already.
     #[inline(always)]
     fn normal_solve<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -2380,16 +2616,10 @@ pub(crate) mod imp {
         x: &mut [T],
         tmp: &mut [T],
         diag: &mut [T],
+        g_formed: bool,
     ) -> bool {
         let me = b.len();
         let gram = &mut gram[..me * me];
-        for c in 0..me {
-            diag[c] = gram[c * me + c];
-        }
-        // Only non-positive (or NaN) pivots fail here; the relative test follows.
-        if cholesky_in_place(s, gram, me, T::ZERO, T::ZERO, T::ONE).is_err() {
-            return false;
-        }
         // The pivot of row c is its squared length outside the span of the rows before it;
         // it must keep more than `tolerance` of the whole (`1 / inv^2` is the pivot).
         for c in 0..me {
@@ -2398,9 +2628,11 @@ pub(crate) mod imp {
                 return false;
             }
         }
-        // g = U^-T q, in x.
-        x[..n].copy_from_slice(&q[..n]);
-        forward_solve(s, u, n, x, 0);
+        // g = U^-T q, in x (made with B when `g_formed`).
+        if !g_formed {
+            x[..n].copy_from_slice(&q[..n]);
+            forward_solve(s, u, n, x, 0);
+        }
         // lambda = S^-1 (b + B'g).
         let mut j0 = 0;
         while j0 < me {
