@@ -600,6 +600,38 @@ fn normal_equations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), 
             return Err(format!("accepted a copied row (me = {me})"));
         }
     }
+    // The factor left in `gram` (in registers up to 6 or 8 rows, else by the general
+    // Cholesky): U'U = S = B'B with B's columns U^-T a_c (U above the diagonal, which holds
+    // reciprocals), and L = U' below it, entry for entry (the range space takes R from it).
+    assert!(run(&a, &mut scratch, &mut lambda, &mut x));
+    let columns: Vec<Vec<f64>> = (0..me)
+        .map(|c| {
+            let mut v = a[c * n..c * n + n].to_vec();
+            k.forward_solve(&u, n, &mut v, 0);
+            f64s(&v)
+        })
+        .collect();
+    let factor = |r: usize, c: usize| {
+        let v = gram[r * me + c].to_f64();
+        if r == c {
+            1.0 / v
+        } else {
+            v
+        }
+    };
+    for i in 0..me {
+        for j in i..me {
+            let s_ij: f64 = columns[i].iter().zip(&columns[j]).map(|(x, y)| x * y).sum();
+            let norms = (columns[i].iter().map(|x| x * x).sum::<f64>()
+                * columns[j].iter().map(|x| x * x).sum::<f64>())
+            .sqrt();
+            let utu: f64 = (0..=i).map(|k| factor(k, i) * factor(k, j)).sum();
+            close(&format!("(U'U)[{i}][{j}] of B'B"), utu, s_ij, norms, t)?;
+            if j > i && gram[j * me + i] != gram[i * me + j] {
+                return Err(format!("L[{j}][{i}] is not U[{i}][{j}] (me = {me})"));
+            }
+        }
+    }
     Ok(())
 }
 both!(equality_normal_solves_on_the_equalities, normal_equations);
