@@ -291,19 +291,30 @@ pub(crate) mod imp {
 
     #[inline(always)]
     pub fn all_finite<S: Copy, T: Scalar + Lanes<S>>(s: S, x: &[T]) -> bool {
-        // `v * 0` is NaN exactly for an infinity or a NaN; the sum of those is NaN.
+        // `v * 0` is NaN exactly for an infinity or a NaN; the sum of those is NaN. Four
+        // vectors a pass into four sums, so that the adds do not wait on one another (one
+        // sum was a chain of FMA latencies; the scalar pass over q, A, b and C it replaces
+        // in the validation took 3 % of FO's instructions).
         let w = T::WIDTH;
         let zero = T::vzero(s);
-        let mut acc = T::vzero(s);
+        let mut acc = [T::vzero(s); 4];
+        let mut blocks = x.chunks_exact(4 * w);
+        for block in &mut blocks {
+            for (k, a) in acc.iter_mut().enumerate() {
+                *a = T::vmul_add(s, load(s, block, k * w), zero, *a);
+            }
+        }
+        let rest = blocks.remainder();
         let mut i = 0;
-        while i + w <= x.len() {
-            acc = T::vmul_add(s, load(s, x, i), zero, acc);
+        while i + w <= rest.len() {
+            acc[0] = T::vmul_add(s, load(s, rest, i), zero, acc[0]);
             i += w;
         }
-        if i < x.len() {
-            acc = T::vmul_add(s, T::vload_part(s, &x[i..]), zero, acc);
+        if i < rest.len() {
+            acc[1] = T::vmul_add(s, T::vload_part(s, &rest[i..]), zero, acc[1]);
         }
-        T::vsum(s, acc) == T::ZERO
+        let sum = T::vadd(s, T::vadd(s, acc[0], acc[1]), T::vadd(s, acc[2], acc[3]));
+        T::vsum(s, sum) == T::ZERO
     }
 
     #[inline(always)]
@@ -1181,11 +1192,19 @@ pub(crate) mod imp {
     ) -> Result<(), InputError> {
         // AVX-512's f64 vectors have eight lanes; the check of P has four-lane code only,
         // which runs on the AVX2 within it (the scalar check took 5 % of an FO solve's time).
+        // The finiteness of q, A, b and C by `all_finite` (four sums a pass) here, where it
+        // inlines: as a closure passed down it was a call to each intrinsic.
+        let finite = all_finite(s, prob.q)
+            && all_finite(s, prob.a)
+            && all_finite(s, prob.b)
+            && all_finite(s, prob.c);
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = <T as Lanes<S>>::avx2_within(s) {
-            return prob.validate_with(check_hessian, |n, p| symmetric_fast(avx2, n, p));
+            let symmetric = |n, p: &[T]| symmetric_fast(avx2, n, p);
+            return prob.validate_with(check_hessian, symmetric, finite);
         }
-        prob.validate_with(check_hessian, |n, p| symmetric_fast(s, n, p))
+        let symmetric = |n, p: &[T]| symmetric_fast(s, n, p);
+        prob.validate_with(check_hessian, symmetric, finite)
     }
 
     /// [`problem::hessian_fast_check`](crate::problem::hessian_fast_check) a vector at a

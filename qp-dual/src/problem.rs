@@ -142,17 +142,21 @@ impl<T: Real> Problem<'_, T> {
     // the solve's instruction set (AVX2 took 2 to 2.6 % off the instructions of a solve).
     #[inline(always)]
     pub fn validate(&self, check_hessian: bool) -> Result<(), InputError> {
-        self.validate_with(check_hessian, hessian_fast_check)
+        let finite = [self.q, self.a, self.b, self.c].into_iter().all(all_finite);
+        self.validate_with(check_hessian, hessian_fast_check, finite)
     }
 
     /// [`validate`](Self::validate) with `fast_check(n, P)` as the one-pass check of `P`
     /// (the kernels' own, a vector at a time): `true` only if `P` is finite and symmetric to
     /// the tolerance of [`check_symmetric`]; `false` sends it to the exact checks.
+    /// `finite`: whether `q`, `A`, `b` and `C` were found finite (by the caller's pass over
+    /// them, the kernels' own); if not, they are searched for the first entry that is not.
     #[inline(always)]
     pub(crate) fn validate_with(
         &self,
         check_hessian: bool,
         fast_check: impl FnOnce(usize, &[T]) -> bool,
+        finite: bool,
     ) -> Result<(), InputError> {
         let n = self.n;
         self.check_lengths()?;
@@ -160,10 +164,12 @@ impl<T: Real> Problem<'_, T> {
             check_finite(Field::P, self.p)?;
             check_symmetric(n, self.p)?;
         }
-        check_finite(Field::Q, self.q)?;
-        check_finite(Field::A, self.a)?;
-        check_finite(Field::B, self.b)?;
-        check_finite(Field::C, self.c)?;
+        if !finite {
+            check_finite(Field::Q, self.q)?;
+            check_finite(Field::A, self.a)?;
+            check_finite(Field::B, self.b)?;
+            check_finite(Field::C, self.c)?;
+        }
         check_sides(Field::L, Field::U, self.l, self.u)?;
         check_sides(Field::Lb, Field::Ub, self.lb, self.ub)?;
         Ok(())
@@ -179,9 +185,26 @@ pub(crate) fn check_len(field: Field, got: usize, expected: usize) -> Result<(),
     }
 }
 
+/// `Ok` if every entry of `values` is finite, else the error naming the first that is not.
 #[inline(always)]
 fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
-    // `v * 0` is NaN exactly for an infinity or a NaN: one vectorisable pass first.
+    if all_finite(values) {
+        return Ok(());
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(InputError {
+            field,
+            index,
+            kind: InputErrorKind::NotFinite,
+        }),
+    }
+}
+
+/// Whether every entry of `values` is finite, in one vectorisable pass.
+#[inline(always)]
+fn all_finite<T: Real>(values: &[T]) -> bool {
+    // `v * 0` is NaN exactly for an infinity or a NaN.
     let mut acc = [T::ZERO; 4];
     let chunks = values.chunks_exact(4);
     let tail = chunks.remainder();
@@ -193,17 +216,7 @@ fn check_finite<T: Real>(field: Field, values: &[T]) -> Result<(), InputError> {
     for &v in tail {
         acc[0] += v * T::ZERO;
     }
-    if (acc[0] + acc[1]) + (acc[2] + acc[3]) == T::ZERO {
-        return Ok(());
-    }
-    match values.iter().position(|v| !v.is_finite()) {
-        None => Ok(()),
-        Some(index) => Err(InputError {
-            field,
-            index,
-            kind: InputErrorKind::NotFinite,
-        }),
-    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) == T::ZERO
 }
 
 /// Whether `P` is finite and symmetric to the tolerance of [`check_symmetric`], in one pass
