@@ -82,6 +82,9 @@ pub(crate) struct State<T> {
     /// `j` holds the active rows' `m_i = U^-T n_i` as rows, and `R` satisfies `R'R = M'M`
     /// with no `J` (see [`Work::enter_range_space`]).
     pub range_space: bool,
+    /// Whether `ineq_value` is `C x` at the current `x`: the last scan found no row
+    /// violated and `x` has not moved since, so the final check needs no product of its own.
+    pub ineq_value_at_x: bool,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -103,6 +106,7 @@ impl<T: Real> Default for State<T> {
             j_formed: false,
             by_normal_equations: false,
             range_space: false,
+            ineq_value_at_x: false,
             dims: (0, 0, 0),
         }
     }
@@ -514,6 +518,8 @@ impl<T: Real> Work<'_, T> {
         d: &mut [T],
     ) -> bool {
         let n = self.n;
+        // (`ineq_value` and `x` are used for the direction.)
+        self.state.ineq_value_at_x = false;
         let dmax = self.k.max_abs(&d[..n]);
         if !(dmax > T::ZERO && dmax.is_finite()) {
             return false;
@@ -583,6 +589,7 @@ impl<T: Real> Work<'_, T> {
         self.y_bounds[..n].fill(T::ZERO);
         self.k.row_norms(prob.a, n, prob.me(), self.eq_norm);
         self.state.ineq_norms = false;
+        self.state.ineq_value_at_x = false;
         self.state.x_scale = natural_length(&self.k, prob, self.state.shift);
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
@@ -734,6 +741,7 @@ impl<T: Real> Work<'_, T> {
                 }
             }
         }
+        self.state.ineq_value_at_x = best.is_none();
         best
     }
 
@@ -767,6 +775,7 @@ impl<T: Real> Work<'_, T> {
     /// (`z' n_p = d[q]^2`).
     fn primal_step(&mut self, t: T) {
         let n = self.n;
+        self.state.ineq_value_at_x = false;
         if self.state.range_space {
             // z = U^-1 v, v (in tmp) the part of m_p outside the active span.
             self.k.backward_solve(self.chol, n, self.tmp);
@@ -924,6 +933,7 @@ impl<T: Real> Work<'_, T> {
         self.d[..q].copy_from_slice(&self.dual_step[..q]);
         self.primal_from_coefficients();
         self.x[..n].copy_from_slice(&self.tmp[..n]);
+        self.state.ineq_value_at_x = false;
     }
 
     /// `tmp = U^-1 Q (d[..n_eq], J_r d[n_eq..n])`: a primal vector from its coefficients
@@ -953,6 +963,7 @@ impl<T: Real> Work<'_, T> {
     /// to make a dependent row look violated (D17). The multipliers are left as they are.
     fn correct_primal(&mut self, prob: &Problem<T>) {
         let n = self.n;
+        self.state.ineq_value_at_x = false;
         let q = self.state.n_active;
         // w = R^-T r, into d[..q]; no J_r part beyond q.
         for k in 0..q {
@@ -1012,6 +1023,7 @@ impl<T: Real> Work<'_, T> {
         if me > n {
             return false;
         }
+        self.state.ineq_value_at_x = false;
         if me == 0 {
             // No equalities: the unconstrained minimiser `x = -U^-1 U^-T q`, and the range
             // space starts empty (no J is formed, as the QR's loop would).
@@ -1248,13 +1260,12 @@ impl<T: Real> Work<'_, T> {
     fn certificate_holds(&mut self, prob: &Problem<T>, settings: &Settings<T>) -> bool {
         let n = self.n;
         let (eps_abs, eps_rel) = (T::from_f64(settings.eps_abs), T::from_f64(settings.eps_rel));
+        let (y_eq, y_ineq) = (&self.y_eq[..prob.me()], &self.y_ineq[..prob.mi()]);
+        let y_bounds = Some(&self.y_bounds[..n]);
         let (res, abs) = (&mut self.d[..n], &mut self.dual_step[..n]);
-        res.fill(T::ZERO);
-        abs.fill(T::ZERO);
-        self.k
-            .gemv_t_abs(prob.a, n, &self.y_eq[..prob.me()], res, abs);
-        self.k
-            .gemv_t_abs(prob.c, n, &self.y_ineq[..prob.mi()], res, abs);
+        let sums = self
+            .k
+            .dual_residual(prob, None, y_eq, y_ineq, y_bounds, true, res, abs);
         let mut support = T::ZERO;
         let mut allowance = T::ZERO;
         // A weight on an absent side of a row or bound (beyond `INFINITY_BOUND`) stands for an
@@ -1282,8 +1293,6 @@ impl<T: Real> Work<'_, T> {
         }
         for j in 0..n {
             let y = self.y_bounds[j];
-            res[j] += y;
-            abs[j] += y.abs();
             let side = if y > T::ZERO {
                 prob.upper_bound(j)
             } else {
@@ -1291,12 +1300,10 @@ impl<T: Real> Work<'_, T> {
             };
             side_term(side, y, true);
         }
-        let residual = self.k.max_abs(res);
-        let scale = self.k.max_abs(abs);
         !on_absent_side
-            && self.k.all_finite(res)
+            && sums.residual_finite
             && support.is_finite()
-            && residual <= eps_rel * scale
+            && sums.residual <= eps_rel * sums.scale
             && support < -allowance
     }
 
@@ -1318,34 +1325,32 @@ impl<T: Real> Work<'_, T> {
             let (c, lambda) = (self.active[k], self.lambda[k]);
             self.put_multiplier(c, lambda);
             // An active bound holds exactly (it is off by rounding otherwise).
-            match c {
-                Constraint::BoundLower(j) => self.x[j] = prob.lb[j],
-                Constraint::BoundUpper(j) => self.x[j] = prob.ub[j],
-                _ => {}
+            let (j, side) = match c {
+                Constraint::BoundLower(j) => (j, prob.lb[j]),
+                Constraint::BoundUpper(j) => (j, prob.ub[j]),
+                _ => continue,
+            };
+            if self.x[j] != side {
+                self.x[j] = side;
+                self.state.ineq_value_at_x = false;
             }
         }
-        // Stationarity residual (into d) and the sum of absolute terms (into dual_step); Px
-        // first, which also gives the objective.
-        let (res, abs) = (&mut self.d[..n], &mut self.dual_step[..n]);
-        self.k.gemv_abs(prob.p, n, n, self.x, res, abs);
-        let mut objective = T::ZERO;
-        for i in 0..n {
-            let half = T::from_f64(0.5);
-            objective += self.x[i] * (half * res[i] + prob.q[i]);
-            res[i] += prob.q[i];
-            abs[i] += prob.q[i].abs();
-        }
-        self.state.objective = objective;
         // A NaN or infinity anywhere in the answer is never "optimal" (folds with `max`
         // below would silently drop a NaN).
         // (Without a finite bound no bound is ever active: `y_bounds` stays zero.)
         let bounds = self.state.finite_bounds;
-        let finite = self.k.all_finite(&self.x[..n])
-            && self.k.all_finite(&self.y_eq[..prob.me()])
-            && self.k.all_finite(&self.y_ineq[..prob.mi()])
-            && (!bounds || self.k.all_finite(&self.y_bounds[..n]))
-            && objective.is_finite();
-        if !finite {
+        let (me, mi) = (prob.me(), prob.mi());
+        let (y_eq, y_ineq) = (&self.y_eq[..me], &self.y_ineq[..mi]);
+        let y_bounds = bounds.then_some(&self.y_bounds[..n]);
+        // The stationarity residual and the objective, in one pass (`d` and `dual_step` are
+        // its scratch when the sums do not fit in registers).
+        let (res, abs) = (&mut self.d[..n], &mut self.dual_step[..n]);
+        let x = Some(&self.x[..n]);
+        let sums = self
+            .k
+            .dual_residual(prob, x, y_eq, y_ineq, y_bounds, settings.verify, res, abs);
+        self.state.objective = sums.objective;
+        if !(sums.answer_finite && sums.objective.is_finite()) {
             return Err(SolveError::Inaccurate {
                 reason: Inaccuracy::NonFinite,
             });
@@ -1353,29 +1358,16 @@ impl<T: Real> Work<'_, T> {
         if !settings.verify {
             return Ok(());
         }
-        self.k
-            .gemv_t_abs(prob.a, n, &self.y_eq[..prob.me()], res, abs);
-        self.k
-            .gemv_t_abs(prob.c, n, &self.y_ineq[..prob.mi()], res, abs);
-        if bounds {
-            for j in 0..n {
-                let y = self.y_bounds[j];
-                res[j] += y;
-                abs[j] += y.abs();
-            }
-        }
-        let residual = self.k.max_abs(res);
-        let scale = self.k.max_abs(abs);
         let (eps_abs, eps_rel) = (T::from_f64(settings.eps_abs), T::from_f64(settings.eps_rel));
         // A sum of absolute terms that overflowed makes the tolerance infinite, and any
         // residual would pass (D15, found by solve_fixed_f32: terms beyond f32's range, a
         // residual of 6.6e35 called optimal): then only an exact zero passes.
-        let stationarity = if residual == T::ZERO && self.k.all_finite(res) {
+        let stationarity = if sums.residual == T::ZERO && sums.residual_finite {
             T::ZERO
-        } else if !self.k.all_finite(abs) {
+        } else if !sums.scale_finite {
             T::INFINITY
         } else {
-            residual / (eps_abs + eps_rel * scale)
+            sums.residual / (eps_abs + eps_rel * sums.scale)
         };
         let primal = self.primal_residual(prob, settings);
         if stationarity <= T::ONE && primal <= T::ONE {
@@ -1406,7 +1398,9 @@ impl<T: Real> Work<'_, T> {
         let n = self.n;
         let test = self.primal_test(settings);
         self.k.gemv(prob.a, n, prob.me(), self.x, self.eq_value);
-        self.k.gemv(prob.c, n, prob.mi(), self.x, self.ineq_value);
+        if !self.state.ineq_value_at_x {
+            self.k.gemv(prob.c, n, prob.mi(), self.x, self.ineq_value);
+        }
         // (The active rows after the equalities are inequalities or bounds.)
         let q = self.state.n_active;
         let active = &self.active[self.state.n_eq.min(q)..q];

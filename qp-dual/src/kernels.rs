@@ -38,6 +38,35 @@ impl Kernels {
     }
 }
 
+/// What [`Kernels::dual_residual`] returns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct DualResidual<T> {
+    /// `x'(P x / 2 + q)` (0 without `x`).
+    pub objective: T,
+    /// `max |res_i|` and `max abs_i` (0 without `rows`).
+    pub residual: T,
+    pub scale: T,
+    /// Whether every `res_i`, every `abs_i`, is finite (true without `rows`).
+    pub residual_finite: bool,
+    pub scale_finite: bool,
+    /// Whether `x` and the multipliers are all finite (true without `x`).
+    pub answer_finite: bool,
+}
+
+impl<T: Scalar> DualResidual<T> {
+    /// The sums of no terms.
+    fn nothing() -> Self {
+        DualResidual {
+            objective: T::ZERO,
+            residual: T::ZERO,
+            scale: T::ZERO,
+            residual_finite: true,
+            scale_finite: true,
+            answer_finite: true,
+        }
+    }
+}
+
 /// Declares kernels: for each, an argument struct implementing [`Kernel`] (its `run` calls
 /// the generic body in [`imp`]), and a method of [`Kernels`] that dispatches it.
 macro_rules! kernels {
@@ -50,10 +79,13 @@ macro_rules! kernels {
         mod call {
             use super::*;
             $(
+                // (The kernel's attributes on its struct too, so that a `cfg` removes both.)
+                $(#[$doc])*
                 pub(super) struct $name<$lt, T> {
                     $(pub(super) $arg: $ty,)*
                 }
 
+                $(#[$doc])*
                 impl<$lt, T: Real> Kernel for $name<$lt, T> {
                     type Scalar = T;
                     type Output = $ret;
@@ -89,7 +121,9 @@ kernels! {
     fn norm2<'a>(x: &'a [T]) -> T;
     /// `y += alpha x`.
     fn axpy<'a>(alpha: T, x: &'a [T], y: &'a mut [T]) -> ();
-    /// Whether every entry is finite.
+    /// Whether every entry is finite. (The solver calls it inside other kernels; this
+    /// entry point is for the agreement tests.)
+    #[cfg(test)]
     fn all_finite<'a>(x: &'a [T]) -> bool;
     /// `max |x_i|` (0 for an empty slice).
     fn max_abs<'a>(x: &'a [T]) -> T;
@@ -97,24 +131,24 @@ kernels! {
     fn row_norms<'a>(m: &'a [T], n: usize, rows: usize, out: &'a mut [T]) -> ();
     /// `out[i] = (row i) . x` for the `rows x n` row-major `m` (`n = x.len()`).
     fn gemv<'a>(m: &'a [T], n: usize, rows: usize, x: &'a [T], out: &'a mut [T]) -> ();
-    /// `out[i] = (row i) . x` and `out_abs[i] = sum_j |m_ij x_j|`.
-    fn gemv_abs<'a>(
-        m: &'a [T],
-        n: usize,
-        rows: usize,
-        x: &'a [T],
-        out: &'a mut [T],
-        out_abs: &'a mut [T],
-    ) -> ();
-    /// `out += sum_k y_k (row k)` and `out_abs += sum_k |y_k (row k)|` (rows with `y_k = 0`
-    /// skipped).
-    fn gemv_t_abs<'a>(
-        m: &'a [T],
-        n: usize,
-        y: &'a [T],
-        out: &'a mut [T],
-        out_abs: &'a mut [T],
-    ) -> ();
+    /// The final check's dual residual `res = P x + q + A'y_eq + C'y_ineq + y_bounds`, with
+    /// `abs` the same sum of its terms' absolute values, and the objective `x'(P x / 2 + q)`
+    /// made from `P x` on the way; only the maxima leave the kernel ([`DualResidual`]), with
+    /// whether `x` and the multipliers are finite.
+    /// Without `x` (a certificate's check) `P x + q` is left out; without `rows`, all that
+    /// follows it (the objective alone). Every product is a sum of weighted rows (`P` is
+    /// symmetric, so `P x` is its rows weighted by `x`); a zero weight skips its row. `res`
+    /// and `abs` (`n` each) hold the sums when they do not fit in registers.
+    fn dual_residual<'a>(
+        prob: &'a Problem<'a, T>,
+        x: Option<&'a [T]>,
+        y_eq: &'a [T],
+        y_ineq: &'a [T],
+        y_bounds: Option<&'a [T]>,
+        rows: bool,
+        res: &'a mut [T],
+        abs: &'a mut [T],
+    ) -> DualResidual<T>;
     /// `out[0..len] = sum_c v[c] (column c)` of the column-major `m` with stride `len`
     /// (`v.len()` columns).
     fn combine_columns<'a>(m: &'a [T], len: usize, v: &'a [T], out: &'a mut [T]) -> ();
@@ -560,7 +594,170 @@ pub(crate) mod imp {
     }
 
     #[inline(always)]
-    pub fn gemv_abs<S: Copy, T: Scalar + Lanes<S>>(
+    pub fn dual_residual<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        prob: &Problem<T>,
+        x: Option<&[T]>,
+        y_eq: &[T],
+        y_ineq: &[T],
+        y_bounds: Option<&[T]>,
+        rows: bool,
+        res: &mut [T],
+        abs: &mut [T],
+    ) -> DualResidual<T> {
+        let n = prob.n;
+        let mut out = DualResidual::nothing();
+        if n == 0 {
+            return out;
+        }
+        // The sums in registers while they and a row's vector nearly fit (of AVX2's 16; at
+        // seven vectors each a few spill, and that was still fewer instructions than the
+        // sums in memory): one pass over the rows, none over `res` and `abs`. (The products
+        // with P, A and C, the maxima and the checks were five kernels, a fifth of FO's
+        // instructions with the rest of the check.) Longer sums in `res` and `abs`.
+        in_registers!(@ n, dual_residual_in_registers::<S, T>(
+            s, prob, x, y_eq, y_ineq, y_bounds, rows,
+        ); 1 2 3 4 5 6 7);
+        let (res, abs) = (&mut res[..n], &mut abs[..n]);
+        match x {
+            Some(x) => {
+                let (x, q) = (&x[..n], &prob.q[..n]);
+                // (Four rows' dot products at a time, each vector of `x` loaded once for
+                // them, took fewer instructions here than weighted rows in memory.)
+                gemv_abs(s, prob.p, n, n, x, res, abs);
+                let half = T::from_f64(0.5);
+                for i in 0..n {
+                    out.objective += x[i] * (half * res[i] + q[i]);
+                    res[i] += q[i];
+                    abs[i] += q[i].abs();
+                }
+                out.answer_finite = answer_finite(s, x, y_eq, y_ineq, y_bounds);
+            }
+            None => {
+                res.fill(T::ZERO);
+                abs.fill(T::ZERO);
+            }
+        }
+        if !rows {
+            return out;
+        }
+        gemv_t_abs(s, prob.a, n, y_eq, res, abs);
+        gemv_t_abs(s, prob.c, n, y_ineq, res, abs);
+        if let Some(y) = y_bounds {
+            for (j, &yj) in y[..n].iter().enumerate() {
+                res[j] += yj;
+                abs[j] += yj.abs();
+            }
+        }
+        out.residual = max_abs(s, res);
+        out.scale = max_abs(s, abs);
+        out.residual_finite = all_finite(s, res);
+        out.scale_finite = all_finite(s, abs);
+        out
+    }
+
+    /// Whether `x` and the multipliers are all finite.
+    #[inline(always)]
+    fn answer_finite<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        x: &[T],
+        y_eq: &[T],
+        y_ineq: &[T],
+        y_bounds: Option<&[T]>,
+    ) -> bool {
+        all_finite(s, x)
+            && all_finite(s, y_eq)
+            && all_finite(s, y_ineq)
+            && y_bounds.is_none_or(|y| all_finite(s, y))
+    }
+
+    /// [`dual_residual`] with `res` and `abs` held in `NV` vectors each (their lanes past
+    /// `n` stay zero: the rows' last vectors are masked).
+    #[inline(always)]
+    fn dual_residual_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        prob: &Problem<T>,
+        x: Option<&[T]>,
+        y_eq: &[T],
+        y_ineq: &[T],
+        y_bounds: Option<&[T]>,
+        rows: bool,
+    ) -> DualResidual<T> {
+        let n = prob.n;
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let zero = T::vzero(s);
+        let (mut res, mut abs) = ([zero; NV], [zero; NV]);
+        let mut out = DualResidual::nothing();
+        if let Some(x) = x {
+            add_weighted_rows::<S, T, NV>(s, prob.p, n, &x[..n], mask, &mut res, &mut abs);
+            let xv = T::vload_block::<NV, false>(s, x, mask);
+            let qv = T::vload_block::<NV, false>(s, prob.q, mask);
+            let half = T::vsplat(s, T::from_f64(0.5));
+            let mut objective = zero;
+            for t in 0..NV {
+                let term = T::vmul_add(s, half, res[t], qv[t]);
+                objective = T::vmul_add(s, xv[t], term, objective);
+                res[t] = T::vadd(s, res[t], qv[t]);
+                abs[t] = T::vadd(s, abs[t], T::vabs(s, qv[t]));
+            }
+            out.objective = T::vsum(s, objective);
+            out.answer_finite = answer_finite(s, x, y_eq, y_ineq, y_bounds);
+        }
+        if !rows {
+            return out;
+        }
+        add_weighted_rows::<S, T, NV>(s, prob.a, n, y_eq, mask, &mut res, &mut abs);
+        add_weighted_rows::<S, T, NV>(s, prob.c, n, y_ineq, mask, &mut res, &mut abs);
+        if let Some(y) = y_bounds {
+            let yv = T::vload_block::<NV, false>(s, y, mask);
+            for t in 0..NV {
+                res[t] = T::vadd(s, res[t], yv[t]);
+                abs[t] = T::vadd(s, abs[t], T::vabs(s, yv[t]));
+            }
+        }
+        // (`v * 0` is NaN exactly for an infinite or NaN lane, as in `all_finite`.)
+        let (mut res_max, mut abs_max, mut res_nan, mut abs_nan) = (zero, zero, zero, zero);
+        for t in 0..NV {
+            res_max = T::vmax(s, res_max, T::vabs(s, res[t]));
+            abs_max = T::vmax(s, abs_max, abs[t]);
+            res_nan = T::vmul_add(s, res[t], zero, res_nan);
+            abs_nan = T::vmul_add(s, abs[t], zero, abs_nan);
+        }
+        out.residual = T::vmax_lane(s, res_max);
+        out.scale = T::vmax_lane(s, abs_max);
+        out.residual_finite = T::vsum(s, res_nan) == T::ZERO;
+        out.scale_finite = T::vsum(s, abs_nan) == T::ZERO;
+        out
+    }
+
+    /// `res += w_k m_k` and `abs += |w_k| |m_k|` over the rows `m_k` of the row-major `m`
+    /// (stride `n`) with `w_k != 0`, the sums in `NV` vectors.
+    #[inline(always)]
+    fn add_weighted_rows<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        m: &[T],
+        n: usize,
+        w: &[T],
+        mask: T::M,
+        res: &mut [V<S, T>; NV],
+        abs: &mut [V<S, T>; NV],
+    ) {
+        for (row, &wk) in m[..w.len() * n].chunks_exact(n).zip(w) {
+            if wk == T::ZERO {
+                continue;
+            }
+            let (wv, wa) = (T::vsplat(s, wk), T::vsplat(s, wk.abs()));
+            for t in 0..NV {
+                let v = vector_of_block::<S, T, NV>(s, row, t, mask);
+                res[t] = T::vmul_add(s, v, wv, res[t]);
+                abs[t] = T::vmul_add(s, T::vabs(s, v), wa, abs[t]);
+            }
+        }
+    }
+
+    /// `out[i] = (row i) . x` and `out_abs[i] = sum_j |m_ij x_j|`.
+    #[inline(always)]
+    fn gemv_abs<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
         m: &[T],
         n: usize,
@@ -575,14 +772,6 @@ pub(crate) mod imp {
             out.fill(T::ZERO);
             out_abs.fill(T::ZERO);
             return;
-        }
-        // `x` in registers while it and the eight sums leave room for a loaded vector (of
-        // AVX2's 16).
-        match n.div_ceil(T::WIDTH) {
-            1 => return gemv_abs_in_registers::<S, T, 1>(s, m, n, rows, x, out, out_abs),
-            2 => return gemv_abs_in_registers::<S, T, 2>(s, m, n, rows, x, out, out_abs),
-            3 => return gemv_abs_in_registers::<S, T, 3>(s, m, n, rows, x, out, out_abs),
-            _ => {}
         }
         // Four rows at a time, so that each vector of `x` is loaded once for them.
         let mut quads = m[..rows * n].chunks_exact(4 * n);
@@ -636,77 +825,10 @@ pub(crate) mod imp {
         out
     }
 
-    /// Each of `rows` cut to its first `n` entries (so that the loops after it check no
-    /// bound per vector). A loop, not `array::map` or `array::from_fn`: those were calls
-    /// that did not inline, each a `vzeroupper` and the vector registers spilled around it.
+    /// `out += sum_k y_k (row k)` and `out_abs += sum_k |y_k (row k)|` (rows with `y_k = 0`
+    /// skipped).
     #[inline(always)]
-    fn cut<T, const R: usize>(rows: [&[T]; R], n: usize) -> [&[T]; R] {
-        let mut out = rows;
-        for r in 0..R {
-            out[r] = &rows[r][..n];
-        }
-        out
-    }
-
-    /// [`gemv_abs`] with `x` held in `NV` vectors (the last one masked), four rows at a
-    /// time: the terms and their sums as [`dot_abs`] makes them, with the loop over a row's
-    /// vectors unrolled.
-    #[inline(always)]
-    fn gemv_abs_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
-        s: S,
-        m: &[T],
-        n: usize,
-        rows: usize,
-        x: &[T],
-        out: &mut [T],
-        out_abs: &mut [T],
-    ) {
-        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
-        let xv = T::vload_block::<NV, false>(s, x, mask);
-        let mut quads = m[..rows * n].chunks_exact(4 * n);
-        let (mut outs, mut outs_abs) = (out.chunks_exact_mut(4), out_abs.chunks_exact_mut(4));
-        for ((quad, o), oa) in (&mut quads).zip(&mut outs).zip(&mut outs_abs) {
-            let [r0, r1, r2, r3] = four_rows(quad, n);
-            let sums = dot_abs_in_registers::<S, T, NV, 4>(s, [r0, r1, r2, r3], &xv, mask);
-            for k in 0..4 {
-                (o[k], oa[k]) = sums[k];
-            }
-        }
-        let rest = quads.remainder();
-        let (o, oa) = (outs.into_remainder(), outs_abs.into_remainder());
-        for ((row, o), oa) in rest.chunks_exact(n).zip(o).zip(oa) {
-            let [sums] = dot_abs_in_registers::<S, T, NV, 1>(s, [row], &xv, mask);
-            (*o, *oa) = sums;
-        }
-    }
-
-    /// The dots of `R` rows with `x` held in `NV` vectors, and the sums of their terms'
-    /// absolute values, for [`gemv_abs_in_registers`].
-    #[inline(always)]
-    fn dot_abs_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize, const R: usize>(
-        s: S,
-        rows: [&[T]; R],
-        xv: &[V<S, T>; NV],
-        mask: T::M,
-    ) -> [(T, T); R] {
-        let mut sum = [T::vzero(s); R];
-        let mut abs = [T::vzero(s); R];
-        for (t, &xt) in xv.iter().enumerate() {
-            for k in 0..R {
-                let term = T::vmul(s, vector_of_block::<S, T, NV>(s, rows[k], t, mask), xt);
-                sum[k] = T::vadd(s, sum[k], term);
-                abs[k] = T::vadd(s, abs[k], T::vabs(s, term));
-            }
-        }
-        let mut out = [(T::ZERO, T::ZERO); R];
-        for k in 0..R {
-            out[k] = (T::vsum(s, sum[k]), T::vsum(s, abs[k]));
-        }
-        out
-    }
-
-    #[inline(always)]
-    pub fn gemv_t_abs<S: Copy, T: Scalar + Lanes<S>>(
+    fn gemv_t_abs<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
         m: &[T],
         n: usize,
@@ -778,6 +900,18 @@ pub(crate) mod imp {
             T::vstore_part(s, &mut out[j..], o);
             T::vstore_part(s, &mut out_abs[j..], a);
         }
+    }
+
+    /// Each of `rows` cut to its first `n` entries (so that the loops after it check no
+    /// bound per vector). A loop, not `array::map` or `array::from_fn`: those were calls
+    /// that did not inline, each a `vzeroupper` and the vector registers spilled around it.
+    #[inline(always)]
+    fn cut<T, const R: usize>(rows: [&[T]; R], n: usize) -> [&[T]; R] {
+        let mut out = rows;
+        for r in 0..R {
+            out[r] = &rows[r][..n];
+        }
+        out
     }
 
     #[inline(always)]

@@ -184,32 +184,12 @@ fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> 
         close("row_norms", out[i].to_f64(), want, want, t)?;
     }
 
-    let mut out_abs = vec![T::ZERO; rows];
     k.gemv(&m, n, rows, &x, &mut out);
-    let got_gemv = f64s(&out);
-    k.gemv_abs(&m, n, rows, &x, &mut out, &mut out_abs);
     for i in 0..rows {
         let row = &mf[i * n..i * n + n];
         let want: f64 = row.iter().zip(&xf).map(|(a, b)| a * b).sum();
         let want_abs: f64 = row.iter().zip(&xf).map(|(a, b)| (a * b).abs()).sum();
-        close("gemv", got_gemv[i], want, want_abs, t)?;
-        close("gemv_abs", out[i].to_f64(), want, want_abs, t)?;
-        close("gemv_abs |.|", out_abs[i].to_f64(), want_abs, want_abs, t)?;
-    }
-
-    // out += M'y, with some y_k exactly zero (skipped rows).
-    let mut yz = y.clone();
-    yz[0] = T::ZERO;
-    let yzf = f64s(&yz);
-    let start: Vec<T> = rng.vec(n);
-    let (mut out, mut out_abs) = (start.clone(), vec![T::ONE; n]);
-    k.gemv_t_abs(&m, n, &yz, &mut out, &mut out_abs);
-    for j in 0..n {
-        let terms: Vec<f64> = (0..rows).map(|i| yzf[i] * mf[i * n + j]).collect();
-        let want = start[j].to_f64() + terms.iter().sum::<f64>();
-        let want_abs = 1.0 + terms.iter().map(|v| v.abs()).sum::<f64>();
-        close("gemv_t_abs", out[j].to_f64(), want, want_abs + 1.0, t)?;
-        close("gemv_t_abs |.|", out_abs[j].to_f64(), want_abs, want_abs, t)?;
+        close("gemv", out[i].to_f64(), want, want_abs, t)?;
     }
 
     // Column-major m with stride n, `rows` columns; `out` overwritten (its old NaNs gone)
@@ -235,21 +215,142 @@ fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> 
 }
 both!(row_norms_and_matrix_vector_products, products);
 
+/// The final check's sums against f64 sums of the same terms: the objective, the maxima of
+/// the residual and of its absolute terms, with and without `x` and the rows, multipliers
+/// with exact zeros (skipped rows) among them; an infinite multiplier makes the sums
+/// infinite, and the flags say so.
+fn dual_residuals<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    dual_residuals_of::<T>(k, n, rng)?;
+    // Past the sums in registers on every instruction set (16 f32 lanes, 7 vectors).
+    if n == LENGTHS[LENGTHS.len() - 1] {
+        dual_residuals_of::<T>(k, 4 * n, rng)?;
+    }
+    Ok(())
+}
+
+fn dual_residuals_of<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let (me, mi) = (n / 2 + 1, n / 3 + 2);
+    let mut p: Vec<T> = rng.vec(n * n);
+    for i in 0..n {
+        for j in 0..i {
+            p[i * n + j] = p[j * n + i];
+        }
+    }
+    let (q, a, c, x): (Vec<T>, Vec<T>, Vec<T>, Vec<T>) =
+        (rng.vec(n), rng.vec(me * n), rng.vec(mi * n), rng.vec(n));
+    let (mut y_eq, mut y_ineq, y_bounds): (Vec<T>, Vec<T>, Vec<T>) =
+        (rng.vec(me), rng.vec(mi), rng.vec(n));
+    y_eq[0] = T::ZERO;
+    y_ineq[mi - 1] = T::ZERO;
+    let prob = Problem {
+        n,
+        p: &p,
+        q: &q,
+        a: &a,
+        b: &[],
+        c: &c,
+        l: &[],
+        u: &[],
+        lb: &[],
+        ub: &[],
+    };
+    // Reference sums in f64 of the rows of `m` weighted by `w`.
+    let add = |res: &mut [f64], abs: &mut [f64], m: &[T], w: &[T]| {
+        for (row, &wk) in m.chunks_exact(n).zip(w) {
+            for j in 0..n {
+                let term = wk.to_f64() * row[j].to_f64();
+                res[j] += term;
+                abs[j] += term.abs();
+            }
+        }
+    };
+    let reference = |with_x: bool, y_eq: &[T], y_ineq: &[T], bounds: bool| {
+        let (mut res, mut abs, mut objective) = (vec![0.0; n], vec![0.0; n], 0.0);
+        if with_x {
+            add(&mut res, &mut abs, &p, &x);
+            for j in 0..n {
+                objective += x[j].to_f64() * (0.5 * res[j] + q[j].to_f64());
+                res[j] += q[j].to_f64();
+                abs[j] += q[j].to_f64().abs();
+            }
+        }
+        add(&mut res, &mut abs, &a, y_eq);
+        add(&mut res, &mut abs, &c, y_ineq);
+        if bounds {
+            for j in 0..n {
+                res[j] += y_bounds[j].to_f64();
+                abs[j] += y_bounds[j].to_f64().abs();
+            }
+        }
+        let max = |v: &[f64]| v.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+        (objective, max(&res), max(&abs))
+    };
+    let t = tol::<T>(n + me + mi, 4.0);
+    let (mut res, mut abs) = (vec![T::ZERO; n], vec![T::ZERO; n]);
+    for (with_x, bounds) in [(true, true), (true, false), (false, true)] {
+        let x_in = with_x.then_some(&x[..]);
+        let b_in = bounds.then_some(&y_bounds[..]);
+        let got = k.dual_residual(&prob, x_in, &y_eq, &y_ineq, b_in, true, &mut res, &mut abs);
+        let (objective, residual, scale) = reference(with_x, &y_eq, &y_ineq, bounds);
+        let what = |w: &str| format!("{w} (x {with_x}, bounds {bounds})");
+        close(
+            &what("objective"),
+            got.objective.to_f64(),
+            objective,
+            scale * (n as f64),
+            t,
+        )?;
+        close(&what("residual"), got.residual.to_f64(), residual, scale, t)?;
+        close(&what("scale"), got.scale.to_f64(), scale, scale, t)?;
+        if !(got.residual_finite && got.scale_finite) {
+            return Err(what("finite sums called not finite"));
+        }
+    }
+    // The objective alone: the rest left at zero.
+    let mut with_x = |y_eq: &[T], rows: bool| {
+        k.dual_residual(
+            &prob,
+            Some(&x),
+            y_eq,
+            &y_ineq,
+            None,
+            rows,
+            &mut res,
+            &mut abs,
+        )
+    };
+    let got = with_x(&y_eq, false);
+    let (objective, _, scale) = reference(true, &[], &[], false);
+    let t_objective = scale * (n as f64);
+    close(
+        "objective alone",
+        got.objective.to_f64(),
+        objective,
+        t_objective,
+        t,
+    )?;
+    if got.residual != T::ZERO || got.scale != T::ZERO || !got.residual_finite {
+        return Err(format!("without rows: {got:?}"));
+    }
+    // An infinite multiplier: both sums infinite (or NaN) where its row is nonzero.
+    y_eq[me - 1] = T::INFINITY;
+    let got = with_x(&y_eq, true);
+    if got.residual_finite || got.scale_finite {
+        return Err(format!("an infinite multiplier: {got:?}"));
+    }
+    Ok(())
+}
+both!(dual_residual_is_the_sums_of_the_final_check, dual_residuals);
+
 /// Rows of no entries (a problem with no variables) have products 0, whatever the number of
 /// rows: the four-row blocks must not skip any.
 #[test]
 fn products_of_empty_rows_are_zero() {
     for k in isas() {
         for rows in 0..10 {
-            let (mut out, mut out_abs) = (vec![f64::NAN; rows], vec![f64::NAN; rows]);
+            let mut out = vec![f64::NAN; rows];
             k.gemv(&[], 0, rows, &[], &mut out);
             assert!(out.iter().all(|&v| v == 0.0), "gemv, {rows} rows: {out:?}");
-            out.fill(f64::NAN);
-            k.gemv_abs(&[], 0, rows, &[], &mut out, &mut out_abs);
-            assert!(
-                out.iter().chain(&out_abs).all(|&v| v == 0.0),
-                "gemv_abs, {rows} rows"
-            );
         }
     }
 }
