@@ -832,3 +832,52 @@ fn errors_implement_error() {
     let boxed: Box<dyn Error> = Box::new(e);
     assert!(boxed.to_string().starts_with("invalid input"));
 }
+
+/// Without the final check (`verify: false`) a solve gives the same answer and objective as
+/// with it: the objective comes from the same pass over `P`, which then stops (on every
+/// instruction set, at sizes whose sums fit in registers and past them).
+#[test]
+fn unverified_solves_give_the_checked_answer_and_objective() {
+    let mut rng = Rng(41);
+    for (n, me, mi) in [(3, 1, 4), (12, 6, 8), (26, 10, 12), (40, 8, 20)] {
+        let shape = Shape {
+            n,
+            me,
+            mi,
+            bounds: true,
+            cond: 1e2,
+        };
+        let (owned, _) = random_problem(&mut rng, shape);
+        let prob = owned.as_problem();
+        for simd in LEVELS {
+            let mut checked = DynSolver::new(n, me, mi);
+            checked.settings.simd = simd;
+            let want = checked.solve(&prob).expect("the checked solve");
+            check_kkt(&prob, &want, 1e-6).unwrap();
+            let mut unchecked = DynSolver::new(n, me, mi);
+            unchecked.settings.simd = simd;
+            unchecked.settings.verify = false;
+            let got = unchecked.solve(&prob).expect("the unchecked solve");
+            assert_eq!(got.x, want.x, "n = {n}, {simd:?}: x");
+            assert_eq!(
+                got.objective, want.objective,
+                "n = {n}, {simd:?}: objective"
+            );
+            let half_pxx: f64 = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| 0.5 * prob.p[i * n + j] * got.x[i] * got.x[j])
+                        .sum::<f64>()
+                })
+                .sum();
+            let qx: f64 = (0..n).map(|i| prob.q[i] * got.x[i]).sum();
+            let scale = half_pxx.abs() + qx.abs() + 1.0;
+            assert!(
+                (got.objective - (half_pxx + qx)).abs() <= 1e-12 * scale,
+                "n = {n}, {simd:?}: objective {} against {}",
+                got.objective,
+                half_pxx + qx
+            );
+        }
+    }
+}
