@@ -777,8 +777,8 @@ impl<T: Real> Work<'_, T> {
         let n = self.n;
         self.state.ineq_value_at_x = false;
         if self.state.range_space {
-            // z = U^-1 v, v (in tmp) the part of m_p outside the active span.
-            self.k.backward_solve(self.chol, n, self.tmp);
+            // z = U^-1 v (in tmp, from the step direction), v the part of m_p outside the
+            // active span.
             self.k.axpy(t, &self.tmp[..n], self.x);
         } else {
             // z = d[q] J[:, q].
@@ -1092,8 +1092,9 @@ impl<T: Real> Work<'_, T> {
 
     /// [`Work::step_direction`] in the range space: `m_p = U^-T n_p` into row `q` of `M`
     /// (where an add keeps it), `d[..q] = R^-T M m_p`, `dual_step = R^-1 d[..q]`, the part
-    /// of `m_p` outside the active span `v = m_p - M' dual_step` into `tmp` and its length
-    /// into `d[q]`. A row is taken as dependent when `|v|` keeps no more than `eps^(1/4)` of
+    /// of `m_p` outside the active span `v = m_p - M' dual_step`, its length into `d[q]` and
+    /// the primal step direction `z = U^-1 v` into `tmp`, all in one kernel
+    /// ([`Kernels::range_step`]). A row is taken as dependent when `|v|` keeps no more than `eps^(1/4)` of
     /// `|m_p|`: `v` is computed through `M'M`, whose condition is the square of `M`'s, so
     /// the test is the normal equations' (`sqrt(eps)` of a squared length); the loop then
     /// starts over by the QR. With `n` rows active (`M` square) `p` is dependent, and
@@ -1108,22 +1109,26 @@ impl<T: Real> Work<'_, T> {
         } else {
             &mut self.x_prev[..n]
         };
-        u_space_normal(&self.k, self.chol, prob, n, p, m_p);
-        let m_norm = self.k.norm2(m_p);
-        self.k.gemv(rows, n, q, m_p, self.d);
+        let (row, sign, start) = normal_of(prob, n, p);
         let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
-        self.k.forward_substitute(self.r, n, q, inv, self.d);
-        self.dual_step[..q].copy_from_slice(&self.d[..q]);
-        self.k.back_substitute(self.r, n, q, inv, self.dual_step);
+        let (m_norm, v_norm) = self.k.range_step(
+            self.chol,
+            n,
+            row,
+            sign,
+            start,
+            rows,
+            q,
+            self.r,
+            inv,
+            m_p,
+            self.d,
+            self.dual_step,
+            self.tmp,
+        );
         if q >= n {
             return true;
         }
-        self.k
-            .combine_columns(rows, n, &self.dual_step[..q], self.tmp);
-        for (v, &m) in self.tmp[..n].iter_mut().zip(m_p.iter()) {
-            *v = m - *v;
-        }
-        let v_norm = self.k.norm2(&self.tmp[..n]);
         self.d[q] = v_norm;
         !(v_norm > T::EPSILON.sqrt().sqrt() * m_norm)
     }
@@ -1464,7 +1469,9 @@ impl<T: Real> Work<'_, T> {
     fn compute_d(&mut self, prob: &Problem<T>, c: Constraint) {
         let n = self.n;
         let (n_eq, nr) = (self.state.n_eq, self.nr());
-        u_space_normal(&self.k, self.chol, prob, n, c, self.d);
+        let (row, sign, start) = normal_of(prob, n, c);
+        self.k
+            .u_space_normal(self.chol, n, row, sign, start, self.d);
         self.k
             .apply_reflectors(&self.j[nr * nr..], n, self.tau, n_eq, self.d);
         if self.state.j_formed && nr > 0 {
@@ -1555,35 +1562,21 @@ impl<T: Real> Work<'_, T> {
     }
 }
 
-/// `m = U^-T n_c` for the GI normal `n_c` of `c`, into `m[..n]`: a forward solve (for a
-/// bound, from its variable on, since `e_j` has leading zeros).
-fn u_space_normal<T: Real>(
-    k: &Kernels,
-    chol: &[T],
-    prob: &Problem<T>,
+/// The GI normal `n_c` of `c` as `(row, sign, start)`: `sign row`, or for a bound `sign
+/// e_start` (no row; the leading zeros of `e_j` let a forward solve start at `j`), as
+/// [`Kernels::u_space_normal`] takes it.
+fn normal_of<'p, T: Real>(
+    prob: &Problem<'p, T>,
     n: usize,
     c: Constraint,
-    m: &mut [T],
-) {
-    let (row, sign, start) = match c {
+) -> (Option<&'p [T]>, T, usize) {
+    match c {
         Constraint::Equality(i) => (Some(&prob.a[i * n..i * n + n]), T::ONE, 0),
         Constraint::IneqLower(i) => (Some(&prob.c[i * n..i * n + n]), T::ONE, 0),
         Constraint::IneqUpper(i) => (Some(&prob.c[i * n..i * n + n]), -T::ONE, 0),
         Constraint::BoundLower(j) => (None, T::ONE, j),
         Constraint::BoundUpper(j) => (None, -T::ONE, j),
-    };
-    match row {
-        Some(row) => {
-            for (v, &r) in m[..n].iter_mut().zip(row) {
-                *v = sign * r;
-            }
-        }
-        None => {
-            m[..n].fill(T::ZERO);
-            m[start] = sign;
-        }
     }
-    k.forward_solve(chol, n, m, start);
 }
 
 /// The reciprocals of the leading `q` diagonal entries of `R` (stride `n`) into `out`, for

@@ -241,6 +241,37 @@ kernels! {
     /// `v[..q] <- R^-T v[..q]` for the leading `q x q` block of `R` (stride `n`); `inv` as
     /// for [`Kernels::back_substitute`].
     fn forward_substitute<'a>(r: &'a [T], n: usize, q: usize, inv: Option<&'a [T]>, v: &'a mut [T]) -> ();
+    /// `m = U^-T n` into `m[..n]` for the normal `n = sign row`, or `sign e_start` without
+    /// `row` (a bound: the forward solve then starts at `start`).
+    fn u_space_normal<'a>(
+        u: &'a [T],
+        n: usize,
+        row: Option<&'a [T]>,
+        sign: T,
+        start: usize,
+        m: &'a mut [T],
+    ) -> ();
+    /// The range space's step direction for a new row in one dispatch (it was seven):
+    /// [`Kernels::u_space_normal`] into `m_p`, then `d[..q] = R^-T M m_p` for the `q` rows
+    /// of `M` in `rows` (stride `n`), `dual_step[..q] = R^-1 d[..q]` (`inv` as for
+    /// [`Kernels::back_substitute`]) and, while `q < n`, the part of `m_p` outside the rows'
+    /// span, `v = m_p - M' dual_step`, and the primal step direction `z = U^-1 v` into `z`.
+    /// Returns `(|m_p|, |v|)` (`|v| = 0` when `q >= n`).
+    fn range_step<'a>(
+        u: &'a [T],
+        n: usize,
+        row: Option<&'a [T]>,
+        sign: T,
+        start: usize,
+        rows: &'a [T],
+        q: usize,
+        r: &'a [T],
+        inv: Option<&'a [T]>,
+        m_p: &'a mut [T],
+        d: &'a mut [T],
+        dual_step: &'a mut [T],
+        z: &'a mut [T],
+    ) -> (T, T);
     /// After [`Kernels::equality_normal`] for `me` rows: `B = U^-T A'` in `scratch`, in its
     /// layout (`n` rows, padded or not), rewritten as its `me` columns, each contiguous
     /// (row `c` of `scratch` with stride `n` is column `c` of `B`).
@@ -1624,9 +1655,24 @@ pub(crate) mod imp {
     ) {
         let w = T::WIDTH;
         let lo = B * w;
-        for j in lo.max(start)..n.min(lo + w) {
-            let row = &u[j * n..j * n + n];
-            let f = T::vmul(s, T::vbroadcast_lane(s, x[B], j - lo), T::vsplat(s, row[j]));
+        // The block's rows split off in turn (an index a row was six instructions of bounds
+        // check; chunks_exact divides for its remainder), and its lanes counted by a
+        // constant (`w` is one), so that the loop unrolls and each lane's broadcast is one
+        // shuffle, not an index vector made at run time.
+        let mut rows = &u[lo * n..];
+        for l in 0..w {
+            let j = lo + l;
+            if j >= n {
+                break;
+            }
+            let Some((row, rest)) = rows.split_at_checked(n) else {
+                break;
+            };
+            rows = rest;
+            if j < start {
+                continue;
+            }
+            let f = T::vmul(s, T::vbroadcast_lane(s, x[B], l), T::vsplat(s, row[j]));
             let xj = T::vfirst(s, f);
             v[j] = xj;
             if xj == T::ZERO {
@@ -1690,9 +1736,14 @@ pub(crate) mod imp {
     ) {
         let w = T::WIDTH;
         let lo = B * w;
-        for j in (lo..n.min(lo + w)).rev() {
+        // (Lanes counted by a constant, as in forward_block.)
+        for l in (0..w).rev() {
+            let j = lo + l;
+            if j >= n {
+                continue;
+            }
             let col = &cols[j * stride..j * stride + n];
-            let lane = T::vbroadcast_lane(s, x[B], j - lo);
+            let lane = T::vbroadcast_lane(s, x[B], l);
             let (f, xj) = match pivot.reciprocal(col[j], j) {
                 Some(inv) => {
                     let f = T::vmul(s, lane, T::vsplat(s, inv));
@@ -3088,6 +3139,70 @@ pub(crate) mod imp {
     /// The most entries of a `B` that [`b_to_columns`] copies out onto the stack (1 KB in
     /// `f64`).
     const SMALL_B: usize = 128;
+
+    #[inline(always)]
+    pub fn u_space_normal<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        row: Option<&[T]>,
+        sign: T,
+        start: usize,
+        m: &mut [T],
+    ) {
+        let m = &mut m[..n];
+        match row {
+            Some(row) => {
+                for (v, &r) in m.iter_mut().zip(&row[..n]) {
+                    *v = sign * r;
+                }
+            }
+            None => {
+                m.fill(T::ZERO);
+                m[start] = sign;
+            }
+        }
+        forward_solve(s, u, n, m, start);
+    }
+
+    #[inline(always)]
+    pub fn range_step<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        u: &[T],
+        n: usize,
+        row: Option<&[T]>,
+        sign: T,
+        start: usize,
+        rows: &[T],
+        q: usize,
+        r: &[T],
+        inv: Option<&[T]>,
+        m_p: &mut [T],
+        d: &mut [T],
+        dual_step: &mut [T],
+        z: &mut [T],
+    ) -> (T, T) {
+        let m_p = &mut m_p[..n];
+        u_space_normal(s, u, n, row, sign, start, m_p);
+        let m_norm = norm2(s, m_p);
+        gemv(s, rows, n, q, m_p, d);
+        forward_substitute(s, r, n, q, inv, d);
+        dual_step[..q].copy_from_slice(&d[..q]);
+        back_substitute(s, r, n, q, inv, dual_step);
+        if q >= n {
+            return (m_norm, T::ZERO);
+        }
+        let v = &mut z[..n];
+        combine_columns(s, rows, n, &dual_step[..q], v);
+        for (t, &m) in v.iter_mut().zip(m_p.iter()) {
+            *t = m - *t;
+        }
+        let v_norm = norm2(s, v);
+        // (A step always follows unless the row is dependent, when it is a few wasted
+        // flops and the loop starts over by the QR.)
+        backward_solve(s, u, n, v);
+        (m_norm, v_norm)
+    }
 
     #[inline(always)]
     pub fn b_to_columns<S: Copy, T: Scalar + Lanes<S>>(

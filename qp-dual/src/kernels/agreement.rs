@@ -805,6 +805,106 @@ fn columns_are_b<T: Real>(
 }
 both!(b_to_columns_gives_each_column_of_b, columns_of_b);
 
+/// The range step in one dispatch against its parts called one by one on the same ISA (`z`
+/// the backward solve of `v`): the
+/// same operations in the same order, so the same bits. And `u_space_normal` solves
+/// `U' m = n` for a row normal of either sign and for a bound's `e_start`.
+fn range_steps<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    let p: Vec<T> = spd(n, rng);
+    let mut u = vec![T::ZERO; n * n];
+    k.cholesky(&p, n, T::ZERO, &mut u, T::from_f64(1e-12))
+        .map_err(|(i, v)| format!("cholesky failed at pivot {i} ({v:?})"))?;
+    let uf = upper(&u, n);
+    let row: Vec<T> = rng.vec(n);
+    let rows: Vec<T> = rng.vec(n * n);
+    let mut r: Vec<T> = rng.vec(n * n); // column-major, upper triangular
+    for c in 0..n {
+        for i in c + 1..n {
+            r[c * n + i] = T::ZERO;
+        }
+        r[c * n + c] = T::from_f64(1.0 + rng.next().abs());
+    }
+    let reciprocals: Vec<T> = (0..n).map(|c| T::ONE / r[c * n + c]).collect();
+    let start = n / 3;
+    let normals = [
+        (Some(&row[..]), T::ONE, 0),
+        (Some(&row[..]), -T::ONE, 0),
+        (None, -T::ONE, start),
+    ];
+    for (normal, sign, start) in normals {
+        let mut want_m = vec![T::ZERO; n];
+        if let Some(row) = normal {
+            for (m, &a) in want_m.iter_mut().zip(row) {
+                *m = sign * a;
+            }
+        } else {
+            want_m[start] = sign;
+        }
+        let n_p = f64s(&want_m);
+        k.forward_solve(&u, n, &mut want_m, start);
+        let mut m = vec![T::ONE; n];
+        k.u_space_normal(&u, n, normal, sign, start, &mut m);
+        if m != want_m {
+            return Err(format!(
+                "u_space_normal (start {start}) is not the forward solve"
+            ));
+        }
+        let mf = f64s(&m);
+        let scale = mf.iter().fold(1.0f64, |a, v| a.max(v.abs())) * n as f64;
+        for i in 0..n {
+            let got: f64 = (0..n).map(|l| uf[l * n + i] * mf[l]).sum();
+            close("U' m", got, n_p[i], scale, tol::<T>(n, 8.0))?;
+        }
+        for q in [0, n / 2, n - 1, n] {
+            for inv in [None, Some(&reciprocals[..q])] {
+                let rows = &rows[..q * n];
+                let (mut m_p, mut d, mut step, mut z) = (
+                    vec![T::ONE; n],
+                    vec![T::ONE; n],
+                    vec![T::ONE; n],
+                    vec![T::ONE; n],
+                );
+                let norms = k.range_step(
+                    &u, n, normal, sign, start, rows, q, &r, inv, &mut m_p, &mut d, &mut step,
+                    &mut z,
+                );
+                // The parts.
+                let mut w_m = vec![T::ONE; n];
+                k.u_space_normal(&u, n, normal, sign, start, &mut w_m);
+                let m_norm = k.norm2(&w_m);
+                let mut w_d = vec![T::ONE; n];
+                k.gemv(rows, n, q, &w_m, &mut w_d);
+                k.forward_substitute(&r, n, q, inv, &mut w_d);
+                let mut w_step = vec![T::ONE; n];
+                w_step[..q].copy_from_slice(&w_d[..q]);
+                k.back_substitute(&r, n, q, inv, &mut w_step);
+                let mut w_v = vec![T::ONE; n];
+                let mut v_norm = T::ZERO;
+                if q < n {
+                    k.combine_columns(rows, n, &w_step[..q], &mut w_v);
+                    for (t, &m) in w_v.iter_mut().zip(&w_m) {
+                        *t = m - *t;
+                    }
+                    v_norm = k.norm2(&w_v);
+                    k.backward_solve(&u, n, &mut w_v);
+                }
+                let what = format!("range_step, q = {q}, start {start}, inv {}", inv.is_some());
+                if m_p != w_m || d[..q] != w_d[..q] || step[..q] != w_step[..q] {
+                    return Err(format!("{what}: m_p, d or the dual step differs"));
+                }
+                if (q < n && z != w_v) || norms != (m_norm, v_norm) {
+                    return Err(format!("{what}: z or the norms differ"));
+                }
+                if d[q..].iter().any(|&x| x != T::ONE) {
+                    return Err(format!("{what}: d written past its q entries"));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+both!(range_step_is_its_parts_in_one_dispatch, range_steps);
+
 fn rotations<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
     // rotate_into_first keeps J d and zeroes d after `first`.
     let first = n / 3;
