@@ -458,6 +458,7 @@ pub(crate) mod imp {
             out.fill(T::ZERO);
             return;
         }
+        in_registers!(n, row_norms_in_registers::<S, T>(s, m, n, rows, out));
         let mut quads = m[..rows * n].chunks_exact(4 * n);
         let mut outs = out.chunks_exact_mut(4);
         for (quad, o) in (&mut quads).zip(&mut outs) {
@@ -469,6 +470,33 @@ pub(crate) mod imp {
         }
         for (row, o) in quads.remainder().chunks_exact(n).zip(outs.into_remainder()) {
             *o = norm2(s, row);
+        }
+    }
+
+    /// [`row_norms`] for rows of `NV` vectors at most (the last one masked): a row's sum of
+    /// squares in one unrolled pass, in the order of [`squares4`], the rows one at a time
+    /// (their sums are independent, so the out-of-order core overlaps them; the four-row
+    /// loop spent more on its chunks, two integer divisions and spilled row slices than on
+    /// the squares, and sent its last rows through `norm2`'s two accumulators).
+    #[inline(always)]
+    fn row_norms_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        m: &[T],
+        n: usize,
+        rows: usize,
+        out: &mut [T],
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        let mut rest = &m[..rows * n];
+        for o in out.iter_mut() {
+            let (row, tail) = rest.split_at(n);
+            rest = tail;
+            let mut acc = T::vzero(s);
+            for t in 0..NV {
+                let x = vector_of_block::<S, T, NV>(s, row, t, mask);
+                acc = T::vmul_add(s, x, x, acc);
+            }
+            *o = root_or_norm(s, T::vsum(s, acc), row);
         }
     }
 
@@ -1635,6 +1663,8 @@ pub(crate) mod imp {
         v: &mut [T],
         start: usize,
     ) {
+        // (The blocks rely on it: only the last reaches past n.)
+        debug_assert_eq!(n.div_ceil(T::WIDTH), NV);
         let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
         let v = &mut v[..n];
         let u = &u[..n * n];
@@ -1662,7 +1692,8 @@ pub(crate) mod imp {
         let mut rows = &u[lo * n..];
         for l in 0..w {
             let j = lo + l;
-            if j >= n {
+            // (Only the last block can reach past n: a test of constants for the others.)
+            if B + 1 == NV && j >= n {
                 break;
             }
             let Some((row, rest)) = rows.split_at_checked(n) else {
@@ -1715,6 +1746,7 @@ pub(crate) mod imp {
         v: &mut [T],
         pivot: Pivot<T>,
     ) {
+        debug_assert_eq!(n.div_ceil(T::WIDTH), NV);
         let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
         let v = &mut v[..n];
         let mut x = T::vload_block::<NV, false>(s, v, mask);
@@ -1739,7 +1771,7 @@ pub(crate) mod imp {
         // (Lanes counted by a constant, as in forward_block.)
         for l in (0..w).rev() {
             let j = lo + l;
-            if j >= n {
+            if B + 1 == NV && j >= n {
                 continue;
             }
             let col = &cols[j * stride..j * stride + n];

@@ -183,6 +183,27 @@ fn products<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> 
             .sqrt();
         close("row_norms", out[i].to_f64(), want, want, t)?;
     }
+    // Rows whose squares overflow or underflow take the scaled norm, in registers and not.
+    let (big, tiny) = if T::EPSILON.to_f64() < 1e-10 {
+        (1e200, 1e-200)
+    } else {
+        (1e30, 1e-30)
+    };
+    let mut scaled = m.clone();
+    for (i, f) in [(0, big), (rows - 1, tiny)] {
+        for v in &mut scaled[i * n..i * n + n] {
+            *v *= T::from_f64(f);
+        }
+    }
+    k.row_norms(&scaled, n, rows, &mut out);
+    for (i, f) in [(0, big), (rows - 1, tiny)] {
+        let want = mf[i * n..i * n + n]
+            .iter()
+            .map(|a| a * a)
+            .sum::<f64>()
+            .sqrt();
+        close("scaled row_norms", out[i].to_f64() / f, want, want, t)?;
+    }
 
     k.gemv(&m, n, rows, &x, &mut out);
     for i in 0..rows {
