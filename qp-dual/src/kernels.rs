@@ -3148,17 +3148,26 @@ pub(crate) mod imp {
         let mut k0 = 0;
         while k0 + 4 <= q {
             let (head, rest) = v.split_at_mut(k0);
-            // (Written out: an array::from_fn here is a call that does not inline.)
-            let col = |j: usize| &r[(k0 + j) * n..(k0 + j) * n + k0];
+            let rest = &mut rest[..4];
+            // Each column down to the diagonal in one slice (one bounds check, not two), its
+            // head against the solved head, the rest in the triangle. (Written out: an
+            // array::from_fn here is a call that does not inline.)
+            let col = |j: usize| &r[(k0 + j) * n..(k0 + j) * n + k0 + j + 1];
             let cols = [col(0), col(1), col(2), col(3)];
-            let sums = dots::<S, T, 4>(s, cols, head);
+            // (The first block has no head: the zero sums the dots of nothing give, without
+            // their loop.)
+            let sums = if k0 == 0 {
+                [T::ZERO; 4]
+            } else {
+                dots::<S, T, 4>(s, cols, head)
+            };
             for j in 0..4 {
-                let col = &r[(k0 + j) * n + k0..(k0 + j) * n + k0 + j + 1];
+                let tri = &cols[j][k0..];
                 let mut t = rest[j] - sums[j];
                 for i in 0..j {
-                    t -= col[i] * rest[i];
+                    t -= tri[i] * rest[i];
                 }
-                rest[j] = pivot.over(t, col[j], k0 + j);
+                rest[j] = pivot.over(t, tri[j], k0 + j);
             }
             k0 += 4;
         }
