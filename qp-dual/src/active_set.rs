@@ -1094,12 +1094,12 @@ impl<T: Real> Work<'_, T> {
     /// (where an add keeps it), `d[..q] = R^-T M m_p`, `dual_step = R^-1 d[..q]`, the part
     /// of `m_p` outside the active span `v = m_p - M' dual_step`, its length into `d[q]` and
     /// the primal step direction `z = U^-1 v` into `tmp`, all in one kernel
-    /// ([`Kernels::range_step`]). A row is taken as dependent when `|v|` keeps no more than `eps^(1/4)` of
-    /// `|m_p|`: `v` is computed through `M'M`, whose condition is the square of `M`'s, so
-    /// the test is the normal equations' (`sqrt(eps)` of a squared length); the loop then
-    /// starts over by the QR. With `n` rows active (`M` square) `p` is dependent, and
-    /// `dual_step` is its combination of them (`m_p` is then made in `x_prev`, free
-    /// outside the proximal loop).
+    /// ([`Kernels::range_step`]). A row is taken as dependent when `|v|` keeps no more than
+    /// `eps^(1/4)` of `|m_p|`: `v` is computed through `M'M`, whose condition is the square
+    /// of `M`'s, so the test is the normal equations' (`sqrt(eps)` of a squared length);
+    /// the loop then starts over by the QR. With `n` rows active (`M` square) `p` is
+    /// dependent, and `dual_step` is its combination of them (`m_p` is then made in
+    /// `x_prev`, free outside the proximal loop).
     fn range_step_direction(&mut self, prob: &Problem<T>, p: Constraint) -> bool {
         let n = self.n;
         let q = self.state.n_active;

@@ -3177,10 +3177,6 @@ pub(crate) mod imp {
         }
     }
 
-    /// The most entries of a `B` that [`b_to_columns`] copies out onto the stack (1 KB in
-    /// `f64`).
-    const SMALL_B: usize = 128;
-
     #[inline(always)]
     pub fn u_space_normal<S: Copy, T: Scalar + Lanes<S>>(
         s: S,
@@ -3244,6 +3240,10 @@ pub(crate) mod imp {
         backward_solve(s, u, n, v);
         (m_norm, v_norm)
     }
+
+    /// The most entries of a `B` that [`b_to_columns`] copies out onto the stack (1 KB in
+    /// `f64`).
+    const SMALL_B: usize = 128;
 
     #[inline(always)]
     pub fn b_to_columns<S: Copy, T: Scalar + Lanes<S>>(
