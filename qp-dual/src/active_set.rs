@@ -85,6 +85,12 @@ pub(crate) struct State<T> {
     /// Whether `ineq_value` is `C x` at the current `x`: the last scan found no row
     /// violated and `x` has not moved since, so the final check needs no product of its own.
     pub ineq_value_at_x: bool,
+    /// How many leading entries of `r_reciprocals` are the reciprocals of `R`'s diagonal,
+    /// all finite ([`diagonal_reciprocals`] makes only the rest). An add leaves the leading
+    /// columns of `R` as they are; a drop of entry `k` keeps `k` of them; anything else that
+    /// writes `R` (the QR, the normal equations, the range space's entry, a new solve)
+    /// keeps none.
+    pub reciprocals_valid: usize,
     /// `(n, me, mi)` of the last problem, so the solution view knows its lengths.
     pub dims: (usize, usize, usize),
 }
@@ -107,6 +113,7 @@ impl<T: Real> Default for State<T> {
             by_normal_equations: false,
             range_space: false,
             ineq_value_at_x: false,
+            reciprocals_valid: 0,
             dims: (0, 0, 0),
         }
     }
@@ -169,7 +176,8 @@ pub(crate) struct Work<'w, T> {
     pub x_prev: &'w mut [T],
     /// Householder coefficients of the equality phase.
     pub tau: &'w mut [T],
-    /// The reciprocals of `R`'s diagonal, made before each use ([`diagonal_reciprocals`]).
+    /// The reciprocals of `R`'s diagonal, made where missing before each use
+    /// ([`diagonal_reciprocals`], [`State::reciprocals_valid`]).
     pub r_reciprocals: &'w mut [T],
     /// Per equality row: active, or skipped as dependent.
     pub eq_flags: &'w mut [u8],
@@ -590,6 +598,7 @@ impl<T: Real> Work<'_, T> {
         self.k.row_norms(prob.a, n, prob.me(), self.eq_norm);
         self.state.ineq_norms = false;
         self.state.ineq_value_at_x = false;
+        self.state.reciprocals_valid = 0;
         self.state.x_scale = natural_length(&self.k, prob, self.state.shift);
         // The fixed-size problem always carries bound arrays; most are all infinite.
         self.state.finite_bounds =
@@ -766,7 +775,13 @@ impl<T: Real> Work<'_, T> {
         let tol = T::from_f64(settings.dependency_tolerance);
         let dependent = q >= n || !(self.d[q].abs() > tol * dnorm);
         self.dual_step[..q].copy_from_slice(&self.d[..q]);
-        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        let inv = diagonal_reciprocals(
+            self.r,
+            n,
+            q,
+            self.r_reciprocals,
+            &mut self.state.reciprocals_valid,
+        );
         self.k.back_substitute(self.r, n, q, inv, self.dual_step);
         dependent
     }
@@ -851,6 +866,8 @@ impl<T: Real> Work<'_, T> {
         let (n_eq, nr) = (self.state.n_eq, self.nr());
         let c = self.active[k];
         self.set_flag(c, false);
+        // Columns k.. of R move left and rotate.
+        self.state.reciprocals_valid = self.state.reciprocals_valid.min(k);
         if self.state.range_space {
             // R alone (R'R = M'M is kept by rotations from the left), and row k of M out.
             self.k.drop_column(self.r, n, q, k, &mut [], 0, n_eq);
@@ -904,7 +921,13 @@ impl<T: Real> Work<'_, T> {
         for k in 0..q {
             self.dual_step[k] = rhs(prob, self.active[k]);
         }
-        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        let inv = diagonal_reciprocals(
+            self.r,
+            n,
+            q,
+            self.r_reciprocals,
+            &mut self.state.reciprocals_valid,
+        );
         self.k.forward_substitute(self.r, n, q, inv, self.dual_step);
         // g = J' q, into d: U^-T, then Q', then J_r' on the reduced part (via tmp).
         self.d[..n].copy_from_slice(&prob.q[..n]);
@@ -970,7 +993,13 @@ impl<T: Real> Work<'_, T> {
             let c = self.active[k];
             self.d[k] = rhs(prob, c) - self.normal_dot_x(prob, c);
         }
-        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        let inv = diagonal_reciprocals(
+            self.r,
+            n,
+            q,
+            self.r_reciprocals,
+            &mut self.state.reciprocals_valid,
+        );
         self.k.forward_substitute(self.r, n, q, inv, self.d);
         self.d[q..n].fill(T::ZERO);
         self.primal_from_coefficients();
@@ -1011,6 +1040,7 @@ impl<T: Real> Work<'_, T> {
         self.state.n_active = q;
         self.state.n_eq = q;
         self.state.j_formed = false;
+        self.state.reciprocals_valid = 0;
         self.build_reflectors();
     }
 
@@ -1040,6 +1070,8 @@ impl<T: Real> Work<'_, T> {
         self.state.n_active = me;
         self.state.n_eq = me;
         self.state.j_formed = false;
+        // (R held the Gram matrix and its factor.)
+        self.state.reciprocals_valid = 0;
         self.state.by_normal_equations = true;
         true
     }
@@ -1087,6 +1119,7 @@ impl<T: Real> Work<'_, T> {
             self.r.copy_within(k * me..k * me + k + 1, k * n);
             self.r[k * n + k] = T::ONE / self.r[k * n + k];
         }
+        self.state.reciprocals_valid = 0;
         self.state.range_space = true;
     }
 
@@ -1110,7 +1143,13 @@ impl<T: Real> Work<'_, T> {
             &mut self.x_prev[..n]
         };
         let (row, sign, start) = normal_of(prob, n, p);
-        let inv = diagonal_reciprocals(self.r, n, q, self.r_reciprocals);
+        let inv = diagonal_reciprocals(
+            self.r,
+            n,
+            q,
+            self.r_reciprocals,
+            &mut self.state.reciprocals_valid,
+        );
         let (m_norm, v_norm) = self.k.range_step(
             self.chol,
             n,
@@ -1579,26 +1618,37 @@ fn normal_of<'p, T: Real>(
     }
 }
 
-/// The reciprocals of the leading `q` diagonal entries of `R` (stride `n`) into `out`, for
+/// The reciprocals of the leading `q` diagonal entries of `R` (stride `n`) in `out`, for
 /// [`Kernels::forward_substitute`] and [`Kernels::back_substitute`]: a multiplication on
 /// their serial chains instead of a division, the divisions made here independent of each
-/// other. `None` (the substitutions divide) when one is not finite: a zero, or an entry
-/// near the underflow threshold, whose reciprocal overflows where a quotient need not.
+/// other. The leading `valid` are kept from an earlier call ([`State::reciprocals_valid`]);
+/// only the rest are made, and `valid` becomes `q`. `None` (the substitutions divide) when
+/// one is not finite: a zero, or an entry near the underflow threshold, whose reciprocal
+/// overflows where a quotient need not; `valid` then stays.
 fn diagonal_reciprocals<'a, T: Real>(
     r: &[T],
     n: usize,
     q: usize,
     out: &'a mut [T],
+    valid: &mut usize,
 ) -> Option<&'a [T]> {
+    let from = (*valid).min(q);
+    debug_assert!(
+        (0..from).all(|k| out[k] == T::ONE / r[k * (n + 1)]),
+        "a kept reciprocal of R's diagonal is stale"
+    );
     // (Their sum is finite only if each is: one addition an entry, not a test. A sum that
     // overflows on its own only makes the substitutions divide.)
     let mut sum = T::ZERO;
-    // (Entry k of the diagonal starts chunk k of n + 1 entries: cheaper than step_by.)
-    for (v, from_diag) in out[..q].iter_mut().zip(r.chunks(n + 1)) {
-        *v = T::ONE / from_diag[0];
-        sum += *v;
+    for k in from..q {
+        out[k] = T::ONE / r[k * (n + 1)];
+        sum += out[k];
     }
-    sum.is_finite().then_some(&out[..q])
+    if !sum.is_finite() {
+        return None;
+    }
+    *valid = q;
+    Some(&out[..q])
 }
 
 /// The primal test of a row side: violated when it is off by more than
@@ -1771,17 +1821,49 @@ mod tests {
         // R (stride 3), column-major: diagonal 2, -4 and 1e-310 (whose reciprocal overflows).
         let r = [2.0, 0.0, 0.0, 7.0, -4.0, 0.0, 5.0, 3.0, 1e-310];
         let mut out = [0.0; 3];
+        let mut valid = 0;
         assert_eq!(
-            diagonal_reciprocals(&r, 3, 2, &mut out),
+            diagonal_reciprocals(&r, 3, 2, &mut out, &mut valid),
             Some(&[0.5, -0.25][..])
         );
-        assert_eq!(diagonal_reciprocals(&r, 3, 3, &mut out), None);
+        assert_eq!(valid, 2);
+        // The third does not extend the kept prefix.
+        assert_eq!(diagonal_reciprocals(&r, 3, 3, &mut out, &mut valid), None);
+        assert_eq!(valid, 2);
+        // Fewer rows than are kept (after a drop the caller lowers `valid` itself).
+        assert_eq!(
+            diagonal_reciprocals(&r, 3, 1, &mut out, &mut valid),
+            Some(&[0.5][..])
+        );
         // A zero on the diagonal: the substitutions divide (and give what division gives).
         let r = [2.0, 0.0, 0.0, 0.0];
-        assert_eq!(diagonal_reciprocals(&r, 2, 2, &mut [0.0; 2]), None);
-        assert_eq!(diagonal_reciprocals(&r, 2, 0, &mut [0.0; 2]), Some(&[][..]));
+        let mut valid = 0;
+        assert_eq!(
+            diagonal_reciprocals(&r, 2, 2, &mut [0.0; 2], &mut valid),
+            None
+        );
+        assert_eq!(valid, 0);
+        assert_eq!(
+            diagonal_reciprocals(&r, 2, 0, &mut [0.0; 2], &mut valid),
+            Some(&[][..])
+        );
         // f32's range is narrower: 1e-39 is subnormal there and its reciprocal infinite.
         let r = [1e-39f32];
-        assert_eq!(diagonal_reciprocals(&r, 1, 1, &mut [0.0f32; 1]), None);
+        assert_eq!(
+            diagonal_reciprocals(&r, 1, 1, &mut [0.0f32; 1], &mut 0),
+            None
+        );
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "stale")]
+    fn a_stale_kept_reciprocal_is_caught_in_debug_builds() {
+        let mut r = [2.0, 0.0, 0.0, 4.0];
+        let (mut out, mut valid) = ([0.0; 2], 0);
+        diagonal_reciprocals(&r, 2, 2, &mut out, &mut valid);
+        // R written without lowering `valid`.
+        r[3] = 8.0;
+        diagonal_reciprocals(&r, 2, 2, &mut out, &mut valid);
     }
 }
