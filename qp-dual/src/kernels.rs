@@ -3262,8 +3262,33 @@ pub(crate) mod imp {
             let mut copy = [T::ZERO; SMALL_B];
             let copy = &mut copy[..n * sb];
             copy.copy_from_slice(&m[..n * sb]);
-            for (c, row) in m[..me * n].chunks_exact_mut(n).enumerate() {
-                for (v, from) in row.iter_mut().zip(copy.chunks_exact(sb)) {
+            // Four columns at a time, then two, then one: each row of the copy is sliced
+            // once for all of them (one at a time, the loop spent 8.5 instructions an
+            // entry on its own counting).
+            let (mut c, mut rest) = (0, &mut m[..me * n]);
+            while me - c >= 4 {
+                let (rows, tail) = rest.split_at_mut(4 * n);
+                let (r0, rows) = rows.split_at_mut(n);
+                let (r1, rows) = rows.split_at_mut(n);
+                let (r2, r3) = rows.split_at_mut(n);
+                let outs = r0.iter_mut().zip(r1).zip(r2.iter_mut().zip(r3));
+                for (((v0, v1), (v2, v3)), from) in outs.zip(copy.chunks_exact(sb)) {
+                    let f = &from[c..c + 4];
+                    (*v0, *v1, *v2, *v3) = (f[0], f[1], f[2], f[3]);
+                }
+                (c, rest) = (c + 4, tail);
+            }
+            if me - c >= 2 {
+                let (rows, tail) = rest.split_at_mut(2 * n);
+                let (r0, r1) = rows.split_at_mut(n);
+                for ((v0, v1), from) in r0.iter_mut().zip(r1).zip(copy.chunks_exact(sb)) {
+                    let f = &from[c..c + 2];
+                    (*v0, *v1) = (f[0], f[1]);
+                }
+                (c, rest) = (c + 2, tail);
+            }
+            if me > c {
+                for (v, from) in rest.iter_mut().zip(copy.chunks_exact(sb)) {
                     *v = from[c];
                 }
             }
