@@ -1703,15 +1703,18 @@ pub(crate) mod imp {
             if j < start {
                 continue;
             }
-            let f = T::vmul(s, T::vbroadcast_lane(s, x[B], l), T::vsplat(s, row[j]));
-            let xj = T::vfirst(s, f);
+            // The row is scaled by the reciprocal, not the lane: the multiply is then off
+            // the chain from one column to the next, which is a broadcast and an FMA.
+            let lane = T::vbroadcast_lane(s, x[B], l);
+            let inv = T::vsplat(s, row[j]);
+            let xj = T::vfirst(s, T::vmul(s, lane, inv));
             v[j] = xj;
             if xj == T::ZERO {
                 continue;
             }
             for (t, xt) in x.iter_mut().enumerate().skip(B) {
-                let r = vector_of_block::<S, T, NV>(s, row, t, mask);
-                *xt = T::vneg_mul_add(s, f, r, *xt);
+                let r = T::vmul(s, vector_of_block::<S, T, NV>(s, row, t, mask), inv);
+                *xt = T::vneg_mul_add(s, lane, r, *xt);
             }
         }
     }
@@ -1776,14 +1779,16 @@ pub(crate) mod imp {
             }
             let col = &cols[j * stride..j * stride + n];
             let lane = T::vbroadcast_lane(s, x[B], l);
-            let (f, xj) = match pivot.reciprocal(col[j], j) {
+            // With a reciprocal, the column is scaled by it (off the chain from one column
+            // to the next, as in forward_block).
+            let (f, scale, xj) = match pivot.reciprocal(col[j], j) {
                 Some(inv) => {
-                    let f = T::vmul(s, lane, T::vsplat(s, inv));
-                    (f, T::vfirst(s, f))
+                    let inv = T::vsplat(s, inv);
+                    (lane, Some(inv), T::vfirst(s, T::vmul(s, lane, inv)))
                 }
                 None => {
                     let xj = T::vfirst(s, lane) / col[j];
-                    (T::vsplat(s, xj), xj)
+                    (T::vsplat(s, xj), None, xj)
                 }
             };
             v[j] = xj;
@@ -1792,6 +1797,10 @@ pub(crate) mod imp {
             }
             for (t, xt) in x.iter_mut().enumerate().take(B + 1) {
                 let c = vector_of_block::<S, T, NV>(s, col, t, mask);
+                let c = match scale {
+                    Some(inv) => T::vmul(s, c, inv),
+                    None => c,
+                };
                 *xt = T::vneg_mul_add(s, f, c, *xt);
             }
         }
