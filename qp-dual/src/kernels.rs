@@ -1340,8 +1340,12 @@ pub(crate) mod imp {
         if j0 == i {
             let pivot = T::vfirst(s, acc0[0]) + shift;
             piv.inv0 = reciprocal_root(pivot, tol, max_diag).ok_or((i, pivot))?;
-            piv.l = lane(acc0[0], 1) * piv.inv0;
-            let pivot = lane(acc1[0], 1) - piv.l * piv.l + shift;
+            let above = lane(acc0[0], 1);
+            piv.l = above * piv.inv0;
+            // `l^2` as `above^2 / pivot`: the division waits on the pivot alone, not on its
+            // reciprocal root, and the next pivot's square root starts that much sooner
+            // (the pivots are the factorization's serial chain).
+            let pivot = lane(acc1[0], 1) - above / pivot * above + shift;
             piv.inv1 = reciprocal_root(pivot, tol, max_diag).ok_or((i + 1, pivot))?;
         }
         scale_block::<S, T, NV>(s, &mut acc0, piv.inv0);
