@@ -128,7 +128,7 @@ pub(crate) fn solve_with<'s, T: Real, S: Sizes<T>>(
     warm: &WarmStart,
 ) -> Result<Solution<'s, T>, SolveError> {
     let result = {
-        let mut work = workspace.work(prob.n, Kernels::new(settings.simd));
+        let mut work = workspace.work(prob.n, Kernels::for_problem::<T>(settings.simd, prob.n));
         work.state.dims = (prob.n, prob.me(), prob.mi());
         let result = work.solve(prob, settings, warm);
         work.state.status = Status::of(&result);

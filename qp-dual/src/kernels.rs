@@ -30,10 +30,11 @@ pub(crate) struct Kernels {
 }
 
 impl Kernels {
-    /// The kernels for `level` (the best instruction set the CPU has at or below it).
-    pub(crate) fn new(level: SimdLevel) -> Self {
+    /// The kernels for `level` and a problem of `n` variables in `T`: under
+    /// [`SimdLevel::Auto`], AVX-512 only for rows longer than three of its vectors.
+    pub(crate) fn for_problem<T>(level: SimdLevel, n: usize) -> Self {
         Kernels {
-            isa: Isa::select(level),
+            isa: Isa::select_for(level, n.saturating_mul(core::mem::size_of::<T>())),
         }
     }
 }
@@ -3418,7 +3419,9 @@ mod profile {
             Ok("avx2") => SimdLevel::Avx2,
             _ => SimdLevel::Auto,
         };
-        Kernels::new(level)
+        Kernels {
+            isa: Isa::select(level),
+        }
     }
 
     #[test]

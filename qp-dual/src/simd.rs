@@ -278,11 +278,15 @@ pub(crate) enum Isa {
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum SimdLevel {
-    /// The fastest the CPU has (with `std`, detected at run time; without it, what the
-    /// build's target features allow): AVX2 with FMA, else portable; AVX-512 only on CPUs
-    /// that also have its later extensions (VBMI2: Ice Lake, Zen 4 and after), because on
-    /// the first AVX-512 generation (Skylake-SP) its lower clock made these small kernels
-    /// slower than AVX2 (measured: 6.1 against 4.2 us on a 12-variable QP).
+    /// The fastest the CPU has for the problem's size (with `std`, detected at run time;
+    /// without it, what the build's target features allow): AVX2 with FMA, else portable.
+    /// AVX-512 only on CPUs that also have its later extensions (VBMI2: Ice Lake, Zen 4 and
+    /// after), because on the first AVX-512 generation (Skylake-SP) its lower clock made
+    /// these small kernels slower than AVX2 (measured: 6.1 against 4.2 us on a 12-variable
+    /// QP); and only for problems whose rows of `n` entries take more than three 512-bit
+    /// vectors (`n > 24` in `f64`, `n > 48` in `f32`), because below that AVX2 was the
+    /// faster even on Zen 5 (measured in `f64`: 5 % on dense 12/6/10, up to 10 % for `n <=
+    /// 24`; in `f32`: up to 25 %; the README's benchmark section has the table).
     #[default]
     Auto,
     /// The portable kernels (plain arithmetic the compiler vectorizes for the build target).
@@ -293,15 +297,28 @@ pub enum SimdLevel {
     Avx512,
 }
 
+/// Under [`SimdLevel::Auto`], the longest row (in bytes) that AVX2 keeps: three 512-bit
+/// vectors (24 `f64`, 48 `f32`). Measured on Zen 5 (`f64`, dense planted problems): AVX2 the
+/// faster up to `n = 24` (12/6/10 by 5 %, 20/10/16 by 5 %, 20/0/18 by 10 %, 16/8/13 2 %
+/// slower), even at 26 to 28, AVX-512 from 32 (6 % at 32/16/26, 34 % at 48/24/36); in `f32`
+/// AVX2 the faster up to 48 (12/6/10 by 20 %).
+pub(crate) const WIDE_ROW_BYTES: usize = 3 * 64;
+
 impl Isa {
     /// The instruction set for `level`: the requested one if the CPU has it, else the best
-    /// one below it.
+    /// one below it. `Auto` as for the largest problems ([`Isa::select_for`]).
     pub(crate) fn select(level: SimdLevel) -> Isa {
+        Isa::select_for(level, usize::MAX)
+    }
+
+    /// [`Isa::select`] for a problem whose rows (of `P`, `A`, `C`) take `row_bytes` bytes:
+    /// `Auto` takes AVX-512 only for rows longer than [`WIDE_ROW_BYTES`].
+    pub(crate) fn select_for(level: SimdLevel, row_bytes: usize) -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
             let want_512 = match level {
                 SimdLevel::Avx512 => true,
-                SimdLevel::Auto => Avx512::without_clock_penalty(),
+                SimdLevel::Auto => row_bytes > WIDE_ROW_BYTES && Avx512::without_clock_penalty(),
                 _ => false,
             };
             let want_256 = want_512 || matches!(level, SimdLevel::Auto | SimdLevel::Avx2);
@@ -316,7 +333,7 @@ impl Isa {
                 }
             }
         }
-        let _ = level;
+        let _ = (level, row_bytes);
         Isa::Portable
     }
 

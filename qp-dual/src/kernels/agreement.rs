@@ -1062,6 +1062,34 @@ fn every_isa_this_cpu_has_is_tested() {
     }
 }
 
+/// `Auto` keeps AVX2 (or what is below it) for rows of up to three 512-bit vectors and
+/// takes what it would take for the largest problems beyond; an explicit level is kept at
+/// every size. On a CPU without AVX-512 (or with its clock penalty) both are the same.
+#[test]
+fn auto_takes_avx512_only_for_rows_longer_than_three_of_its_vectors() {
+    let (auto, avx2) = (SimdLevel::Auto, SimdLevel::Avx2);
+    let largest = Isa::select(auto);
+    for (n, size) in [(1, 8), (12, 8), (24, 8), (12, 4), (48, 4)] {
+        assert_eq!(
+            Isa::select_for(auto, n * size),
+            Isa::select(avx2),
+            "n {n}, {size} bytes"
+        );
+    }
+    for (n, size) in [(25, 8), (38, 8), (49, 4)] {
+        assert_eq!(
+            Isa::select_for(auto, n * size),
+            largest,
+            "n {n}, {size} bytes"
+        );
+    }
+    for level in [SimdLevel::Portable, avx2, SimdLevel::Avx512] {
+        assert_eq!(Isa::select_for(level, 8), Isa::select(level), "{level:?}");
+    }
+    assert_eq!(Kernels::for_problem::<f64>(auto, 12).isa, Isa::select(avx2));
+    assert_eq!(Kernels::for_problem::<f32>(auto, 49).isa, largest);
+}
+
 /// The validation of `P` on every instruction set (the vector one-pass check where vectors
 /// have four lanes, then the exact checks): a symmetric `P` passes at every size around
 /// the 4 x 4 blocks, and one entry off by ten times the tolerance, a NaN or an infinity at
