@@ -23,9 +23,9 @@
 //!    Cholesky of `B'B` instead of the QR of `B` (with no equalities, the unconstrained
 //!    minimiser `-P^-1 q`). If no row is violated at that `x`, go to
 //!    step 6: the QR is never made. Otherwise the loop (step 5) starts from that `x` in
-//!    the range space ([`Work::enter_range_space`]): no `J`, but `M = U^-T N_A` and `R`
-//!    with `R'R = M'M`, the Cholesky factor the normal equations left; a row nearly
-//!    dependent on the active ones there starts the solve over at step 3;
+//!    the range space ([`Work::enter_range_space`]): no `J`, but `M = U^-T N_A = Q R`,
+//!    `R` the Cholesky factor of `M'M` the normal equations left and `Q = M R^-1`; a row
+//!    nearly dependent on the active ones there starts the solve over at step 3;
 //! 3. else add the equalities (the QR), then `x, lambda` by [`Work::solve_on_active_set`];
 //!    skipped dependent equalities must hold there, or the problem is infeasible;
 //! 4. add a warm start's rows the same way, then drop any with a negative multiplier;
@@ -79,9 +79,12 @@ pub(crate) struct State<T> {
     /// equations ([`Settings::normal_equations`]) rather than from the QR.
     pub by_normal_equations: bool,
     /// Whether the inequality phase runs in the range space (after the normal equations):
-    /// `j` holds the active rows' `m_i = U^-T n_i` as rows, and `R` satisfies `R'R = M'M`
-    /// with no `J` (see [`Work::enter_range_space`]).
+    /// with `M = [m_1 .. m_q]` the active rows' `m_i = U^-T n_i`, `R` satisfies `R'R =
+    /// M'M`, and `j` holds as rows the columns of `M`, or (`basis`) those of `Q` in `M = Q
+    /// R`; no `J` (see [`Work::enter_range_space`]).
     pub range_space: bool,
+    /// Whether the range space keeps `Q` rather than `M` ([`Work::enter_range_space`]).
+    pub basis: bool,
     /// Whether `ineq_value` is `C x` at the current `x`: the last scan found no row
     /// violated and `x` has not moved since, so the final check needs no product of its own.
     pub ineq_value_at_x: bool,
@@ -112,6 +115,7 @@ impl<T: Real> Default for State<T> {
             j_formed: false,
             by_normal_equations: false,
             range_space: false,
+            basis: false,
             ineq_value_at_x: false,
             reciprocals_valid: 0,
             dims: (0, 0, 0),
@@ -849,10 +853,19 @@ impl<T: Real> Work<'_, T> {
     }
 
     /// Appends `p` to the active set; `d[0..=q]` (from `step_direction`) is its column of R.
+    /// In the range space with `Q`, row `q` of `j` holds `v` (the step direction's), `Q`'s
+    /// next column once divided by its length `d[q]` (`m_p = Q d[..q] + d[q] (v / d[q])`);
+    /// with `M`, it holds `m_p` already.
     fn add_constraint(&mut self, p: Constraint, lambda_p: T) {
         let n = self.n;
         let q = self.state.n_active;
         self.r[q * n..q * n + q + 1].copy_from_slice(&self.d[..q + 1]);
+        if self.state.range_space && self.state.basis && q < n {
+            let inv = T::ONE / self.d[q];
+            for v in &mut self.j[q * n..q * n + n] {
+                *v *= inv;
+            }
+        }
         self.active[q] = p;
         self.lambda[q] = lambda_p;
         self.state.n_active = q + 1;
@@ -868,7 +881,12 @@ impl<T: Real> Work<'_, T> {
         self.set_flag(c, false);
         // Columns k.. of R move left and rotate.
         self.state.reciprocals_valid = self.state.reciprocals_valid.min(k);
-        if self.state.range_space {
+        if self.state.range_space && self.state.basis {
+            // M = Q R without column k: the rotations that make R triangular again, from
+            // the left, and on Q's columns (rows of `j`) from the right; the last drops out.
+            self.k
+                .drop_column(self.r, n, q, k, &mut self.j[..q * n], n, 0);
+        } else if self.state.range_space {
             // R alone (R'R = M'M is kept by rotations from the left), and row k of M out.
             self.k.drop_column(self.r, n, q, k, &mut [], 0, n_eq);
             self.j.copy_within((k + 1) * n..q * n, k * n);
@@ -1104,10 +1122,11 @@ impl<T: Real> Work<'_, T> {
         true
     }
 
-    /// From the normal equations to the range space, for the loop: `B = U^-T A'` (in `j`)
-    /// becomes `M`'s first `me` rows (each an `m_i`), and the Cholesky factor of `B'B` (in
-    /// `r`, stride `me`, its diagonal as reciprocals) becomes `R` (stride `n`), `R'R = M'M`:
-    /// the `R` the QR of `B` would give, up to the signs of its rows.
+    /// From the normal equations to the range space, for the loop: the Cholesky factor of
+    /// `B'B` (in `r`, stride `me`, its diagonal as reciprocals) becomes `R` (stride `n`),
+    /// `R'R = M'M` with `M = B = U^-T A'` (in `j`): the `R` the QR of `B` would give, up to
+    /// the signs of its rows. `B`'s columns, each a row of `j`, are `M`'s; with few
+    /// equalities they become those of `Q = B R^-1` ([`State::basis`]).
     fn enter_range_space(&mut self, me: usize) {
         let n = self.n;
         if me > 0 {
@@ -1119,18 +1138,29 @@ impl<T: Real> Work<'_, T> {
             self.r.copy_within(k * me..k * me + k + 1, k * n);
             self.r[k * n + k] = T::ONE / self.r[k * n + k];
         }
+        // The rows of M become the columns of Q when that is cheap next to what it saves:
+        // it costs n me^2 / 2 multiply-adds, and takes each add's R^-T, a serial chain of
+        // q steps, off the step direction. With me <= n / 2 (on AVX2, ab.sh 20: dense
+        // 12/6/10 0.958 of the M form's time in the lowest rounds, 0.946 with the builds'
+        // order swapped; 26/0/24 0.94-0.97), not beyond (38/24/8, 24 equalities and four
+        // adds: 1.10-1.13).
+        self.state.basis = 2 * me <= n;
+        if self.state.basis {
+            self.k.rows_to_basis(self.r, n, me, self.j);
+        }
         self.state.reciprocals_valid = 0;
         self.state.range_space = true;
     }
 
-    /// [`Work::step_direction`] in the range space: `m_p = U^-T n_p` into row `q` of `M`
-    /// (where an add keeps it), `d[..q] = R^-T M m_p`, `dual_step = R^-1 d[..q]`, the part
-    /// of `m_p` outside the active span `v = m_p - M' dual_step`, its length into `d[q]` and
-    /// the primal step direction `z = U^-1 v` into `tmp`, all in one kernel
-    /// ([`Kernels::range_step`]). A row is taken as dependent when `|v|` keeps no more than
-    /// `eps^(1/4)` of `|m_p|`: `v` is computed through `M'M`, whose condition is the square
-    /// of `M`'s, so the test is the normal equations' (`sqrt(eps)` of a squared length);
-    /// the loop then starts over by the QR. With `n` rows active (`M` square) `p` is
+    /// [`Work::step_direction`] in the range space: `m_p = U^-T n_p`, `d[..q] = R^-T M' m_p`
+    /// (`= Q' m_p`), `dual_step = R^-1 d[..q]`, the part of `m_p` outside the active span
+    /// `v` (`m_p - Q d`, or `m_p - M dual_step`), its length into `d[q]` and the primal step
+    /// direction `z = U^-1 v` into `tmp`, all in one kernel ([`Kernels::range_step`]). Row
+    /// `q` of `j` is left holding what an add keeps there: `v` (with `Q`, its next column
+    /// once scaled) or `m_p` (with `M`). A row is taken as dependent when `|v|` keeps no
+    /// more than `eps^(1/4)` of `|m_p|`: `R` (and `Q`) are made through `M'M`, whose
+    /// condition is the square of `M`'s, so the test is the normal equations' (`sqrt(eps)`
+    /// of a squared length); the loop then starts over by the QR. With `n` rows active (`M` square) `p` is
     /// dependent, and `dual_step` is its combination of them (`m_p` is then made in
     /// `x_prev`, free outside the proximal loop).
     fn range_step_direction(&mut self, prob: &Problem<T>, p: Constraint) -> bool {
@@ -1156,6 +1186,7 @@ impl<T: Real> Work<'_, T> {
             row,
             sign,
             start,
+            self.state.basis,
             rows,
             q,
             self.r,

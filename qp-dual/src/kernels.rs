@@ -253,17 +253,20 @@ kernels! {
         m: &'a mut [T],
     ) -> ();
     /// The range space's step direction for a new row in one dispatch (it was seven):
-    /// [`Kernels::u_space_normal`] into `m_p`, then `d[..q] = R^-T M m_p` for the `q` rows
-    /// of `M` in `rows` (stride `n`), `dual_step[..q] = R^-1 d[..q]` (`inv` as for
-    /// [`Kernels::back_substitute`]) and, while `q < n`, the part of `m_p` outside the rows'
-    /// span, `v = m_p - M' dual_step`, and the primal step direction `z = U^-1 v` into `z`.
-    /// Returns `(|m_p|, |v|)` (`|v| = 0` when `q >= n`).
+    /// [`Kernels::u_space_normal`] into `m_p`, then `d[..q] = R^-T M' m_p`,
+    /// `dual_step[..q] = R^-1 d[..q]` (`inv` as for [`Kernels::back_substitute`]) and,
+    /// while `q < n`, the part of `m_p` outside the active span, `v`, and the primal step
+    /// direction `z = U^-1 v` into `z`. With `basis`, `rows` (stride `n`) are the `q`
+    /// columns of `Q` in `M = Q R`: `d = Q' m_p`, `v = m_p - Q d`, and `v` is left in `m_p`
+    /// as well. Without, they are the columns of `M`: `v = m_p - M dual_step`. Returns
+    /// `(|m_p|, |v|)` (`|v| = 0` when `q >= n`).
     fn range_step<'a>(
         u: &'a [T],
         n: usize,
         row: Option<&'a [T]>,
         sign: T,
         start: usize,
+        basis: bool,
         rows: &'a [T],
         q: usize,
         r: &'a [T],
@@ -273,6 +276,9 @@ kernels! {
         dual_step: &'a mut [T],
         z: &'a mut [T],
     ) -> (T, T);
+    /// [`imp::rows_to_basis`]: `rows <- R^-T rows` (`q` rows of stride `n`; `R` column-major
+    /// with stride `n`, its diagonal as values).
+    fn rows_to_basis<'a>(r: &'a [T], n: usize, q: usize, rows: &'a mut [T]) -> ();
     /// After [`Kernels::equality_normal`] for `me` rows: `B = U^-T A'` in `scratch`, in its
     /// layout (`n` rows, padded or not), rewritten as its `me` columns, each contiguous
     /// (row `c` of `scratch` with stride `n` is column `c` of `B`).
@@ -3224,6 +3230,7 @@ pub(crate) mod imp {
         row: Option<&[T]>,
         sign: T,
         start: usize,
+        basis: bool,
         rows: &[T],
         q: usize,
         r: &[T],
@@ -3236,23 +3243,107 @@ pub(crate) mod imp {
         let m_p = &mut m_p[..n];
         u_space_normal(s, u, n, row, sign, start, m_p);
         let m_norm = norm2(s, m_p);
+        // With Q, d = Q' m_p: independent sums. With M, d = R^-T M' m_p: the products,
+        // then a serial chain of a dot and a horizontal sum an unknown.
         gemv(s, rows, n, q, m_p, d);
-        forward_substitute(s, r, n, q, inv, d);
+        if !basis {
+            forward_substitute(s, r, n, q, inv, d);
+        }
         dual_step[..q].copy_from_slice(&d[..q]);
-        back_substitute(s, r, n, q, inv, dual_step);
         if q >= n {
+            back_substitute(s, r, n, q, inv, dual_step);
             return (m_norm, T::ZERO);
         }
+        // v = m_p - Q d needs d alone, so that it, its length and z = U^-1 v run beside
+        // the back substitution for the dual step (through M, v = m_p - M dual_step
+        // waits on it).
         let v = &mut z[..n];
-        combine_columns(s, rows, n, &dual_step[..q], v);
-        for (t, &m) in v.iter_mut().zip(m_p.iter()) {
-            *t = m - *t;
+        if !basis {
+            back_substitute(s, r, n, q, inv, dual_step);
+        }
+        let coefficients = if basis { &d[..q] } else { &dual_step[..q] };
+        combine_columns(s, rows, n, coefficients, v);
+        for (t, m) in v.iter_mut().zip(m_p.iter_mut()) {
+            *t = *m - *t;
+            if basis {
+                // m_p's row becomes v, Q's next column once scaled (`Work::add_constraint`).
+                *m = *t;
+            }
         }
         let v_norm = norm2(s, v);
+        if basis {
+            back_substitute(s, r, n, q, inv, dual_step);
+        }
         // (A step always follows unless the row is dependent, when it is a few wasted
         // flops and the loop starts over by the QR.)
         backward_solve(s, u, n, v);
         (m_norm, v_norm)
+    }
+
+    /// `rows <- R^-T rows` for the `q` rows of `rows` (stride `n`) and the leading `q x q`
+    /// block of `R` (stride `n`, its diagonal as values): with `M = Q R`, `M`'s columns
+    /// (the rows) become those of `Q` (row `k` is `(m_k - sum_{i<k} R_ik q_i) / R_kk`).
+    #[inline(always)]
+    pub fn rows_to_basis<S: Copy, T: Scalar + Lanes<S>>(
+        s: S,
+        r: &[T],
+        n: usize,
+        q: usize,
+        rows: &mut [T],
+    ) {
+        if n == 0 {
+            return;
+        }
+        in_registers!(n, rows_to_basis_in_registers::<S, T>(s, r, n, q, rows));
+        for k in 0..q {
+            let (done, rest) = rows.split_at_mut(k * n);
+            let row = &mut rest[..n];
+            for (i, basis) in done.chunks_exact(n).enumerate() {
+                let c = r[k * n + i];
+                if c != T::ZERO {
+                    axpy(s, -c, basis, row);
+                }
+            }
+            let inv = T::ONE / r[k * n + k];
+            for v in row.iter_mut() {
+                *v *= inv;
+            }
+        }
+    }
+
+    /// [`rows_to_basis`] with a row of `NV` vectors (the last one masked) in registers: the
+    /// rows before it taken off whole, two sets of sums in turn (consecutive terms do not
+    /// wait on each other), then the scaling; one store a row.
+    #[inline(always)]
+    fn rows_to_basis_in_registers<S: Copy, T: Scalar + Lanes<S>, const NV: usize>(
+        s: S,
+        r: &[T],
+        n: usize,
+        q: usize,
+        rows: &mut [T],
+    ) {
+        let mask = T::vmask(s, n - (NV - 1) * T::WIDTH);
+        for k in 0..q {
+            let (done, rest) = rows.split_at_mut(k * n);
+            let row = &mut rest[..n];
+            let mut acc = [
+                load_block::<S, T, NV, false>(s, row, mask),
+                [T::vzero(s); NV],
+            ];
+            for (i, basis) in done.chunks_exact(n).enumerate() {
+                let c = T::vsplat(s, r[k * n + i]);
+                let sums = &mut acc[i % 2];
+                for (t, a) in sums.iter_mut().enumerate() {
+                    *a = T::vneg_mul_add(s, c, vector_of_block::<S, T, NV>(s, basis, t, mask), *a);
+                }
+            }
+            let inv = T::vsplat(s, T::ONE / r[k * n + k]);
+            let mut out = acc[0];
+            for (o, &b) in out.iter_mut().zip(&acc[1]) {
+                *o = T::vmul(s, T::vadd(s, *o, b), inv);
+            }
+            store_block::<S, T, NV, false>(s, row, mask, &out);
+        }
     }
 
     /// The most entries of a `B` that [`b_to_columns`] copies out onto the stack (1 KB in

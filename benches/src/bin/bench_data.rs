@@ -12,7 +12,13 @@
 //!   eight real QPs each (every 37th step) from `balance table3 --dump-qps DIR` (row 4 for FO
 //!   and MO, row 5 for the non-sequential QP), when `--dumps DIR` is given.
 //!
-//! Usage: `cargo run --release -p benches --bin bench_data -- [--dumps DIR] [OUT_DIR]`.
+//! - With `--sweep DIR`: into DIR (not the committed data), two planted problems each of
+//!   twelve shapes from 8 to 48 variables, with and without equalities, as
+//!   `sweep_N_ME_MI.json`: the sizes `benches/scripts/simd.sh` compares the instruction sets
+//!   on (README, "Benchmarks").
+//!
+//! Usage: `cargo run --release -p benches --bin bench_data -- [--dumps DIR] [--sweep DIR]
+//! [OUT_DIR]`.
 
 use std::path::{Path, PathBuf};
 
@@ -124,10 +130,13 @@ fn write(dir: &Path, name: &str, problems: Vec<Value>) {
 fn main() {
     let mut args = std::env::args().skip(1);
     let mut dumps: Option<PathBuf> = None;
+    let mut sweep: Option<PathBuf> = None;
     let mut out = PathBuf::from("benches/data");
     while let Some(a) = args.next() {
         if a == "--dumps" {
             dumps = args.next().map(PathBuf::from);
+        } else if a == "--sweep" {
+            sweep = args.next().map(PathBuf::from);
         } else {
             out = PathBuf::from(a);
         }
@@ -145,6 +154,30 @@ fn main() {
             .map(|_| planted(&mut rng, n, me, mi, active))
             .collect();
         write(&out, &format!("dense_{n}_{me}_{mi}.json"), problems);
+    }
+    if let Some(dir) = sweep {
+        std::fs::create_dir_all(&dir).expect("sweep directory");
+        // (A stream of its own: the committed files above do not change.)
+        let mut rng = SplitMix64::new(20261224);
+        for (n, me, mi, active) in [
+            (8, 4, 7, 3),
+            (16, 8, 13, 3),
+            (16, 0, 14, 6),
+            (20, 10, 16, 3),
+            (20, 0, 18, 7),
+            (24, 12, 20, 4),
+            (28, 14, 22, 4),
+            (28, 0, 24, 8),
+            (32, 16, 26, 4),
+            (32, 0, 28, 8),
+            (40, 20, 30, 5),
+            (48, 24, 36, 5),
+        ] {
+            let problems = (0..2)
+                .map(|_| planted(&mut rng, n, me, mi, active))
+                .collect();
+            write(&dir, &format!("sweep_{n}_{me}_{mi}.json"), problems);
+        }
     }
     if let Some(dir) = dumps {
         for (file, name) in [

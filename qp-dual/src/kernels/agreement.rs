@@ -826,8 +826,45 @@ fn columns_are_b<T: Real>(
 }
 both!(b_to_columns_gives_each_column_of_b, columns_of_b);
 
-/// The range step in one dispatch against its parts called one by one on the same ISA (`z`
-/// the backward solve of `v`): the
+/// `rows_to_basis` makes the columns of `Q` in `M = Q R` from those of `M` (rows of stride
+/// `n`): each `m_k` is `sum_{i<=k} R_ik q_i` again.
+fn basis_of_rows<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
+    for q in [0, 1, n / 2, n] {
+        let m: Vec<T> = rng.vec(n * n);
+        let mut r: Vec<T> = rng.vec(n * n); // column-major, upper triangular
+        for c in 0..n {
+            r[c * n + c] = T::from_f64(1.0 + rng.next().abs());
+        }
+        let mut rows = m.clone();
+        k.rows_to_basis(&r, n, q, &mut rows);
+        let t = tol::<T>(n, 64.0);
+        for c in 0..q {
+            let got: Vec<f64> = (0..n)
+                .map(|l| {
+                    (0..=c)
+                        .map(|i| r[c * n + i].to_f64() * rows[i * n + l].to_f64())
+                        .sum()
+                })
+                .collect();
+            close_all(
+                &format!("q = {q}: column {c} of Q R"),
+                &got,
+                &f64s(&m[c * n..c * n + n]),
+                n as f64,
+                t,
+            )?;
+        }
+        if rows[q * n..] != m[q * n..] {
+            return Err(format!("q = {q}: rows past q written"));
+        }
+    }
+    Ok(())
+}
+both!(rows_to_basis_makes_q_of_m_is_q_r, basis_of_rows);
+
+/// The range step in one dispatch against its parts called one by one on the same ISA (`d`
+/// the product with the rows, `v` their combination by `d` taken off `m_p`, `z` the
+/// backward solve of `v`): the
 /// same operations in the same order, so the same bits. And `u_space_normal` solves
 /// `U' m = n` for a row normal of either sign and for a bound's `e_start`.
 fn range_steps<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), String> {
@@ -876,7 +913,10 @@ fn range_steps<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), Strin
             let got: f64 = (0..n).map(|l| uf[l * n + i] * mf[l]).sum();
             close("U' m", got, n_p[i], scale, tol::<T>(n, 8.0))?;
         }
-        for q in [0, n / 2, n - 1, n] {
+        for (q, basis) in [0, n / 2, n - 1, n]
+            .into_iter()
+            .flat_map(|q| [(q, false), (q, true)])
+        {
             for inv in [None, Some(&reciprocals[..q])] {
                 let rows = &rows[..q * n];
                 let (mut m_p, mut d, mut step, mut z) = (
@@ -886,32 +926,43 @@ fn range_steps<T: Real>(k: Kernels, n: usize, rng: &mut Rng) -> Result<(), Strin
                     vec![T::ONE; n],
                 );
                 let norms = k.range_step(
-                    &u, n, normal, sign, start, rows, q, &r, inv, &mut m_p, &mut d, &mut step,
-                    &mut z,
+                    &u, n, normal, sign, start, basis, rows, q, &r, inv, &mut m_p, &mut d,
+                    &mut step, &mut z,
                 );
-                // The parts.
+                // The parts: with M, R^-T after the products and v from the dual step; with
+                // Q, no R^-T, v from d, and m_p's row left holding v.
                 let mut w_m = vec![T::ONE; n];
                 k.u_space_normal(&u, n, normal, sign, start, &mut w_m);
                 let m_norm = k.norm2(&w_m);
                 let mut w_d = vec![T::ONE; n];
                 k.gemv(rows, n, q, &w_m, &mut w_d);
-                k.forward_substitute(&r, n, q, inv, &mut w_d);
+                if !basis {
+                    k.forward_substitute(&r, n, q, inv, &mut w_d);
+                }
                 let mut w_step = vec![T::ONE; n];
                 w_step[..q].copy_from_slice(&w_d[..q]);
                 k.back_substitute(&r, n, q, inv, &mut w_step);
                 let mut w_v = vec![T::ONE; n];
                 let mut v_norm = T::ZERO;
+                let mut w_row = w_m.clone();
                 if q < n {
-                    k.combine_columns(rows, n, &w_step[..q], &mut w_v);
+                    let coefficients = if basis { &w_d[..q] } else { &w_step[..q] };
+                    k.combine_columns(rows, n, coefficients, &mut w_v);
                     for (t, &m) in w_v.iter_mut().zip(&w_m) {
                         *t = m - *t;
+                    }
+                    if basis {
+                        w_row.copy_from_slice(&w_v);
                     }
                     v_norm = k.norm2(&w_v);
                     k.backward_solve(&u, n, &mut w_v);
                 }
-                let what = format!("range_step, q = {q}, start {start}, inv {}", inv.is_some());
-                if m_p != w_m || d[..q] != w_d[..q] || step[..q] != w_step[..q] {
-                    return Err(format!("{what}: m_p, d or the dual step differs"));
+                let what = format!(
+                    "range_step, q = {q}, start {start}, basis {basis}, inv {}",
+                    inv.is_some()
+                );
+                if m_p != w_row || d[..q] != w_d[..q] || step[..q] != w_step[..q] {
+                    return Err(format!("{what}: m_p (v), d or the dual step differs"));
                 }
                 if (q < n && z != w_v) || norms != (m_norm, v_norm) {
                     return Err(format!("{what}: z or the norms differ"));
