@@ -504,7 +504,8 @@ pub struct Settings<T = f64> {
     pub max_proximal_steps: usize,
     /// Check KKT at the end and report [`SolveError::Inaccurate`] if it fails. Default true.
     pub verify: bool,
-    /// Which SIMD kernels to use. Default [`SimdLevel::Auto`]: the widest the CPU has.
+    /// Which SIMD kernels to use. Default [`SimdLevel::Auto`]: the fastest the CPU has for
+    /// the problem's size (AVX-512 only for rows longer than three of its vectors).
     /// Every level runs the same algorithm; results differ only in rounding.
     pub simd: SimdLevel,
     /// Try the equalities by their normal equations first (on a cold start, or a warm

@@ -33,8 +33,10 @@ usage:
     --repeat N      also time N complete cold solves of each problem in-process (the
                     factorization of P included, no warm start; one workspace allocated
                     beforehand) and add \"solve_ns\": {\"min\", \"median\", \"max\"}
-    --simd LEVEL    the SIMD kernels: auto (default: the widest the CPU has), portable,
-                    avx2, avx512 (a level the CPU lacks falls back to the best one below it)
+    --simd LEVEL    the SIMD kernels: auto (default: the fastest the CPU has for the
+                    problem's size; AVX-512 only beyond 24 variables in f64, 48 in f32),
+                    portable, avx2, avx512 (a level the CPU lacks falls back to the best
+                    one below it)
     --precision P   f64 (default) or f32: solve in single precision (the data rounded to
                     f32, f32's default tolerances); the answer is written in the same JSON
     --normal-equations on|off
