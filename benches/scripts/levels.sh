@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The median of `qp-dual solve --repeat REPEAT` (default 3000) in each of RUNS processes in a
 # row, on one problem: a host that runs solvers at one of two speeds from one process to the
-# next (README, "the host's two speeds") shows two clusters. Look before reading a compare
-# round, whose every solver is one process.
+# next (docs/benchmark-log.md, "The host runs every solver at one of two speeds") shows two
+# clusters. Look before reading a compare round, whose every solver is one process.
 # usage: [REPEAT=3000] benches/scripts/levels.sh QP_DUAL_BIN FILE.json[:INDEX] [RUNS]
 set -eu
 . "$(dirname "$0")/common.sh"

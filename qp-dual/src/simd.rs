@@ -286,7 +286,8 @@ pub enum SimdLevel {
     /// QP); and only for problems whose rows of `n` entries take more than three 512-bit
     /// vectors (`n > 24` in `f64`, `n > 48` in `f32`), because below that AVX2 was the
     /// faster even on Zen 5 (measured in `f64`: 5 % on dense 12/6/10, up to 10 % for `n <=
-    /// 24`; in `f32`: up to 25 %; the README's benchmark section has the table).
+    /// 24`; in `f32`: up to 25 %; the table is in `docs/benchmark-log.md`, "The stop of
+    /// 795853e and 3c9d425").
     #[default]
     Auto,
     /// The portable kernels (plain arithmetic the compiler vectorizes for the build target).

@@ -15,7 +15,7 @@
 //! - With `--sweep DIR`: into DIR (not the committed data), two planted problems each of
 //!   twelve shapes from 8 to 48 variables, with and without equalities, as
 //!   `sweep_N_ME_MI.json`: the sizes `benches/scripts/simd.sh` compares the instruction sets
-//!   on (README, "Benchmarks").
+//!   on (`docs/benchmark-log.md`, "The stop of 795853e and 3c9d425").
 //!
 //! Usage: `cargo run --release -p benches --bin bench_data -- [--dumps DIR] [--sweep DIR]
 //! [OUT_DIR]`.
