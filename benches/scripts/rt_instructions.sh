@@ -25,7 +25,8 @@ for arg in "$@"; do
   [ -x "$exe" ] || g++ -O3 -march=x86-64-v3 -DNDEBUG -DRT_N="$n" -DRT_ME="$me" -DRT_MI="$mi" \
     -I"$pre/include" -I/usr/include/eigen3 "$here/rt_solves.cpp" -L"$pre/lib" -leiquadprog \
     -Wl,-rpath,"$pre/lib" -o "$exe"
-  "$exe" 1 < "$work/one.txt" > "$work/check" || { echo "rt_instructions: eiquadprog-rt did not solve $arg: $(cat "$work/check")" >&2; exit 1; }
+  "$exe" 1 < "$work/one.txt" > "$work/check" \
+    || { echo "rt_instructions: eiquadprog-rt did not solve $arg: $(cat "$work/check")" >&2; exit 1; }
   a=$(count "$exe" 100 "$work/one.txt"); b=$(count "$exe" 1100 "$work/one.txt")
   printf "%-34s %8d instructions per eiquadprog-rt solve\n" "$(basename "$f" .json):$k" $(( (b - a) / 1000 ))
 done

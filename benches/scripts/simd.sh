@@ -3,7 +3,8 @@
 # REPEAT` (default 3000) with `--simd avx2` then `--simd avx512`, and per problem the lowest
 # of the rounds' minimum solve times, the median of their medians, and avx512 / avx2 of
 # each. The data behind `SimdLevel::Auto`'s choice by size (`docs/benchmark-log.md`, "The
-# stop of 795853e and 3c9d425"); with QP_ARGS="--precision f32", in f32. A level the CPU lacks falls back to the one below it.
+# stop of 795853e and 3c9d425"); with QP_ARGS="--precision f32", in f32. A level the CPU
+# lacks falls back to the one below it.
 # usage: [REPEAT=3000] [QP_ARGS=...] benches/scripts/simd.sh ROUNDS QP_DUAL_BIN FILE.json[:INDEX] ...
 set -eu
 . "$(dirname "$0")/common.sh"
